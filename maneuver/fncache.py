@@ -3,17 +3,21 @@
 Building the depth-dependent added-mass factors of a model means reading a k table
 (netCDF through xarray: ~1 s of imports and file reading on 2 cores) and composing its
 spline in CasADi; the result is a small ``casadi.Function`` that CasADi serialises
-exactly. :func:`factor_function` returns it from the cache when the same inputs were
-built before, so ``maneuver turning`` starts without xarray (benchmarks/bench_startup.py).
+exactly. A hull table (``MMGModel(table=...)``) also gives the squat coefficients of the
+hull, read in the same pass. :func:`table_data` returns both from the cache when the same
+inputs were built before, so ``maneuver turning`` (also with ``--table``) starts without
+xarray (benchmarks/bench_startup.py).
 
 Key (sha256): the cache format, the CasADi and shallowmass versions, the source text of
-the modules that build the Function (maneuver/inertia.py, shallowmass/tables.py), every
-field of the ship, the ``extrapolate`` flag, and the table *file contents* (the shipped
+the modules that build the Function and read the squat coefficients (maneuver/inertia.py,
+the table and squat-table modules of shallowmass, every file of their package), every
+field of the ship, the ``extrapolate`` flag, how the table is read (the shipped chart with the
+C_b shift, or a file as the ship's own table) and the table *file contents* (the shipped
 default or the user's file; a table passed as an in-memory KTable is never cached). A
 changed table, ship, option or code therefore never meets a stale entry.
 
 Entries live in ``<user cache>/casadi/`` (:mod:`shallowmass.cachedir`), one JSON file each
-holding the serialised Function, the InertiaSource and a checksum of both; written
+holding the serialised Function, the InertiaSource, the squat fields and a checksum; written
 atomically (concurrent processes are safe). A damaged or foreign entry is detected
 (checksum, key, deserialisation), reported with a :class:`FunctionCacheWarning`, and
 rebuilt. ``SHALLOWMASS_NO_FNCACHE=1`` switches the cache off.
@@ -30,7 +34,8 @@ import warnings
 
 from . import inertia as _inertia
 
-FORMAT = 1
+_SQUAT_FIELDS = {"squat_h_over_d", "squat_C_s", "squat_C_theta", "squat_source"}
+FORMAT = 2  # 2: the squat coefficients of a hull table in the entry
 _CODE = (pathlib.Path(_inertia.__file__),)
 
 
@@ -42,14 +47,28 @@ def _sha(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
-def _tables_module_file() -> pathlib.Path:
-    # located, not imported: importing shallowmass.tables imports xarray (what the cache avoids)
-    return pathlib.Path(importlib.util.find_spec("shallowmass.tables").origin)
+def _module_files(name: str) -> list[pathlib.Path]:
+    """The source files behind module ``name``, located, not imported (importing the table
+    modules imports xarray, what the cache avoids): every .py file of its package folder if
+    it is a package or a module of one of shallowmass's sub-packages, else the file."""
+    spec = importlib.util.find_spec(name)
+    if spec.submodule_search_locations:
+        folder = pathlib.Path(next(iter(spec.submodule_search_locations)))
+        return sorted(folder.glob("*.py"))
+    return [pathlib.Path(spec.origin)]
+
+
+def _code_files() -> list[pathlib.Path]:
+    files = list(_CODE)
+    for name in ("shallowmass.tables", "shallowmass.squat_table"):
+        files += [f for f in _module_files(name) if f not in files]
+    return files
 
 
 def default_table_file() -> pathlib.Path:
     """shallowmass.tables.DEFAULT_TABLE, found without importing shallowmass.tables."""
-    return _tables_module_file().parent / "data" / "k_table_default.nc"
+    spec = importlib.util.find_spec("shallowmass")
+    return pathlib.Path(next(iter(spec.submodule_search_locations))) / "data" / "k_table_default.nc"
 
 
 def _table_file(table):
@@ -61,18 +80,21 @@ def _table_file(table):
     return None
 
 
-def _key(ship, table_path, extrapolate) -> str | None:
+def _key(ship, table_path, extrapolate, kind) -> str | None:
     import casadi
 
     import shallowmass
 
     try:
         table_bytes = table_path.read_bytes()
-        code = b"".join(p.read_bytes() for p in (*_CODE, _tables_module_file()))
+        code = b"".join(p.read_bytes() for p in _code_files())
     except OSError:
         return None  # unreadable table: the normal path reports it
     ident = {"format": FORMAT, "casadi": casadi.__version__, "shallowmass": shallowmass.__version__,
              "code": _sha(code), "table": _sha(table_bytes), "extrapolate": bool(extrapolate),
+             # the shipped chart read with the C_b shift (table=None) and the same file passed
+             # as the ship's own table (no shift) are different Functions
+             "kind": kind,
              "ship": {f.name: repr(getattr(ship, f.name)) for f in dataclasses.fields(ship)}}
     return _sha(json.dumps(ident, sort_keys=True).encode())
 
@@ -93,7 +115,10 @@ def _read(path: pathlib.Path, key: str):
             raise ValueError("key or checksum mismatch")
         fn = casadi.Function.deserialize(body["function"])
         src = _inertia.InertiaSource(**body["source"])
-        return fn, src
+        squat = body["squat"]
+        if squat is not None and set(squat) != _SQUAT_FIELDS:
+            raise ValueError("unexpected squat fields")
+        return fn, src, squat
     except FileNotFoundError:
         return None
     except (OSError, ValueError, KeyError, TypeError, RuntimeError) as exc:
@@ -102,10 +127,10 @@ def _read(path: pathlib.Path, key: str):
         return None
 
 
-def _write(path: pathlib.Path, key: str, fn, src) -> None:
+def _write(path: pathlib.Path, key: str, fn, src, squat) -> None:
     from shallowmass.fileio import write_text_atomic
 
-    body = {"function": fn.serialize(), "source": dataclasses.asdict(src)}
+    body = {"function": fn.serialize(), "source": dataclasses.asdict(src), "squat": squat}
     doc = {"key": key, "sha256": _sha(json.dumps(body, sort_keys=True).encode()), "body": body}
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -115,19 +140,52 @@ def _write(path: pathlib.Path, key: str, fn, src) -> None:
                       "to a writable directory to keep it", FunctionCacheWarning, stacklevel=3)
 
 
-def factor_function(ship, table=None, *, extrapolate=False):
-    """:func:`maneuver.inertia.build_factor_function`, from the disk cache when possible:
-    (casadi.Function "k_of_d_over_h", InertiaSource)."""
+def table_data(ship, table=None, *, extrapolate=False):
+    """:func:`maneuver.inertia.build_table_data` from the disk cache when possible.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship as loaded (before any squat data of the table replace its own).
+    table : None, str, pathlib.Path or KTable
+        None: the shipped chart; a path: a table file (cached under a hash of its
+        contents); a KTable in memory: built every time, never cached.
+    extrapolate : bool
+        As :class:`maneuver.model.MMGModel`.
+
+    Returns
+    -------
+    (casadi.Function, InertiaSource, dict or None)
+        The factor Function "k_of_d_over_h" (d/h [-] -> [k11, k22, k66] [-]), its
+        source and the squat fields of a hull table (:func:`maneuver.inertia.apply_table_squat`).
+
+    Raises
+    ------
+    InputError
+        As :func:`maneuver.inertia.build_table_data` (only when the entry is built).
+
+    Warns
+    -----
+    FunctionCacheWarning
+        An entry is unusable (rebuilt) or cannot be written.
+    """
     path = _table_file(table)
     key = None
     if path is not None and os.environ.get("SHALLOWMASS_NO_FNCACHE", "") in ("", "0"):
-        key = _key(ship, path, extrapolate)
+        key = _key(ship, path, extrapolate, "estimate" if table is None else "table")
     if key is None:
-        return _inertia.build_factor_function(ship, table, extrapolate=extrapolate)
+        return _inertia.build_table_data(ship, table, extrapolate=extrapolate)
     entry = _entry_path(key)
     hit = _read(entry, key)
     if hit is not None:
         return hit
-    fn, src = _inertia.build_factor_function(ship, table, extrapolate=extrapolate)
-    _write(entry, key, fn, src)
+    fn, src, squat = _inertia.build_table_data(ship, table, extrapolate=extrapolate)
+    _write(entry, key, fn, src, squat)
+    return fn, src, squat
+
+
+def factor_function(ship, table=None, *, extrapolate=False):
+    """The factor Function and its InertiaSource of :func:`table_data` (without the squat
+    fields): (casadi.Function "k_of_d_over_h", InertiaSource)."""
+    fn, src, _ = table_data(ship, table, extrapolate=extrapolate)
     return fn, src

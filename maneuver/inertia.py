@@ -59,14 +59,88 @@ def _load(table):
     raise InputError(f"table = {table!r} must be None, a path to a table file or a KTable")
 
 
+def _table_squat(ship, ktab, kind) -> dict | None:
+    """The squat coefficients of a table solved on the ship's own hull (``kind == "table"``
+    with squat variables; maneuver.squat) at the table's depth nodes h/d > 1 and the
+    ship's L/B, B/d, as the Ship fields they replace (squat_h_over_d, squat_C_s,
+    squat_C_theta, squat_source); None when the table has none or the ship's ratios lie
+    outside it (the ship file's own [squat] data then stay)."""
+    if kind != "table":
+        return None
+    from shallowmass import squat_table
+
+    ds = getattr(ktab, "dataset", None)
+    if ds is None or not squat_table.has_squat(ds):
+        return None
+    LB, Bd = ship.L / ship.B, ship.B / ship.d
+    nodes = [float(h) for h in ds["h_over_d"].values if math.isfinite(h) and h > 1.0]
+    try:
+        cs = [float(squat_table.squat_coefficient(ktab, "C_s", LB, Bd, h)) for h in nodes]
+        ct = [float(squat_table.squat_coefficient(ktab, "C_theta", LB, Bd, h)) for h in nodes]
+    except InputError:  # the ship's ratios outside the table: keep the ship's own data
+        return None
+    keep = [i for i, (a, b) in enumerate(zip(cs, ct)) if math.isfinite(a) and math.isfinite(b)]
+    if not keep:
+        return None
+    return {"squat_h_over_d": [nodes[i] for i in keep], "squat_C_s": [cs[i] for i in keep],
+            "squat_C_theta": [ct[i] for i in keep],
+            "squat_source": f"table {getattr(ktab, 'source', 'in memory')}"}
+
+
+def apply_table_squat(ship, squat: dict | None):
+    """``ship`` with the squat fields of :func:`build_table_data` replaced (None: unchanged)."""
+    if squat is None:
+        return ship
+    return dataclasses.replace(ship, squat_h_over_d=tuple(squat["squat_h_over_d"]),
+                               squat_C_s=tuple(squat["squat_C_s"]), squat_C_theta=tuple(squat["squat_C_theta"]),
+                               squat_source=str(squat["squat_source"]))
+
+
+def build_table_data(ship, table=None, *, extrapolate=False):
+    """Everything the model reads from a k table, in one pass over the table.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship (its L/B, B/d [-] and C_b [-] select the table column and the shift).
+    table : None, str, pathlib.Path or KTable
+        None: the shipped ellipsoid chart read with the C_b shift of paper eq. (3.9);
+        else a table solved on the ship's own hull (no shift).
+    extrapolate : bool
+        Allow L/B, B/d outside the table and depths below its first node.
+
+    Returns
+    -------
+    (casadi.Function, InertiaSource, dict or None)
+        The factor Function "k_of_d_over_h" (d/h [-] -> [k11, k22, k66] [-]), where
+        the factors come from, and the squat fields of the hull table (see
+        :func:`apply_table_squat`; None for the shipped chart or a table without squat
+        variables).
+
+    Raises
+    ------
+    InputError
+        The table cannot be read, or the ship's L/B, B/d lie outside it (unless
+        ``extrapolate``).
+    """
+    ktab, kind = _load(table)
+    fn, src = _factor_function(ship, ktab, kind, extrapolate)
+    return fn, src, _table_squat(ship, ktab, kind)
+
+
 def build_factor_function(ship, table=None, *, extrapolate=False):
-    """casadi.Function "k_of_d_over_h": s = d/h [-] -> [k11, k22, k66] and its InertiaSource.
+    """casadi.Function "k_of_d_over_h": s = d/h [-] -> [k11, k22, k66] [-] and its
+    InertiaSource (:func:`build_table_data` without the squat coefficients).
 
     Raises InputError if the ship's L/B or B/d lie outside the table (unless extrapolate).
     """
+    ktab, kind = _load(table)
+    return _factor_function(ship, ktab, kind, extrapolate)
+
+
+def _factor_function(ship, ktab, kind, extrapolate):
     import casadi
 
-    ktab, kind = _load(table)
     LB, Bd = ship.L / ship.B, ship.B / ship.d
     shift = 0.0
     if kind == "estimate":

@@ -150,35 +150,6 @@ def _legacy_model(inertia, shallow_hull_correction):
     return ("deep", _shallow.NONE) if hc == _shallow.NONE else ("hull-only", hc)
 
 
-def _squat_from_table(ship, table):
-    """The ship with the squat coefficients of a table solved on its own hull (``table`` a
-    path or KTable with squat variables; maneuver.squat), at the table's depth nodes and the
-    ship's L/B, B/d; else the ship unchanged (its own [squat] data, or none)."""
-    if table is None:
-        return ship
-    import dataclasses
-
-    from shallowmass import squat_table, tables
-
-    tab = tables.load_table(table) if isinstance(table, (str, bytes)) or hasattr(table, "__fspath__") else table
-    ds = getattr(tab, "dataset", None)
-    if ds is None or not squat_table.has_squat(ds):
-        return ship
-    LB, Bd = ship.L / ship.B, ship.B / ship.d
-    nodes = [float(h) for h in ds["h_over_d"].values if math.isfinite(h) and h > 1.0]
-    try:
-        cs = [squat_table.squat_coefficient(tab, "C_s", LB, Bd, h) for h in nodes]
-        ct = [squat_table.squat_coefficient(tab, "C_theta", LB, Bd, h) for h in nodes]
-    except InputError:  # the ship's ratios outside the table: keep the ship's own data
-        return ship
-    keep = [i for i, (a, b) in enumerate(zip(cs, ct)) if math.isfinite(a) and math.isfinite(b)]
-    if not keep:
-        return ship
-    return dataclasses.replace(ship, squat_h_over_d=tuple(nodes[i] for i in keep),
-                               squat_C_s=tuple(cs[i] for i in keep), squat_C_theta=tuple(ct[i] for i in keep),
-                               squat_source=f"table {getattr(tab, 'source', table)}")
-
-
 class MMGModel:
     """MMG model of ``ship`` in water of depth h (see the module docstring and docs/maneuver.md).
 
@@ -239,24 +210,35 @@ class MMGModel:
                 if hull != _shallow.NONE:
                     raise InputError(f"model = {model!r} takes no correction set; hull_correction = "
                                      f"{hull_correction!r}: use model='complete' or 'hull-only'")
-        ship = _squat_from_table(ship, table)
-        self.ship = ship
         self.model = model
         self.hull_correction = hull
-        self.label = MODEL_LABELS[model]
         self.inertia = "corrected" if model in ("complete", "added-mass-only") else "deep"
-        self.shallow_hull_correction = False if hull == _shallow.NONE else hull  # legacy attribute
         self.extrapolate = bool(extrapolate)
-        if self.inertia == "corrected":
-            # built once per (ship, table file, options, code) and kept on disk: maneuver/fncache.py
-            self._kfun, self.inertia_source = _fncache.factor_function(ship, table, extrapolate=extrapolate)
-        else:
-            s = ca.SX.sym("d_over_h")
-            self._kfun = ca.Function("k_of_d_over_h", [s], [ca.DM.ones(3) + 0 * s], ["d_over_h"], ["k"])
-            self.inertia_source = None
+        self._kfun, self.inertia_source, squat = self._table_data(ship, table)
+        # a hull table's squat coefficients replace the ship file's [squat] data; read with
+        # the factor Function in one pass and cached with it (maneuver/fncache.py)
+        ship = _inertia.apply_table_squat(ship, squat)
+        self.ship = ship
+        self.label = MODEL_LABELS[model]
+        self.shallow_hull_correction = False if hull == _shallow.NONE else hull  # legacy attribute
         self.coefficients, self.dynamics_c = self._build_split()
         self.dynamics = self._build_dynamics()
         self.step = self._build_step()
+
+    def _table_data(self, ship, table):
+        """(factor Function, InertiaSource or None, squat fields or None) of this model."""
+        if self.inertia == "corrected":
+            # built once per (ship, table file, options, code) and kept on disk: maneuver/fncache.py
+            return _fncache.table_data(ship, table, extrapolate=self.extrapolate)
+        squat = None
+        if table is not None:  # deep-water inertia: the hull table only gives the squat data
+            try:
+                squat = _fncache.table_data(ship, table, extrapolate=self.extrapolate)[2]
+            except InputError:  # the ship outside the table's k columns: its own [squat] data stay
+                squat = None
+        s = ca.SX.sym("d_over_h")
+        kfun = ca.Function("k_of_d_over_h", [s], [ca.DM.ones(3) + 0 * s], ["d_over_h"], ["k"])
+        return kfun, None, squat
 
     @property
     def factor_function(self) -> ca.Function:

@@ -1,0 +1,109 @@
+"""The table data of an MMGModel (factor Function and a hull table's squat coefficients),
+read in one pass and cached on disk together (maneuver/fncache.py): the cached path
+against the uncached one, and no xarray on the ``maneuver --table`` start-up path."""
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from maneuver import fncache
+from maneuver.model import MMGModel
+from maneuver.params import load_ship
+from shallowmass import tables
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture
+def cache(monkeypatch, tmp_path):
+    monkeypatch.setenv("SHALLOWMASS_CACHE", str(tmp_path / "cache"))
+    monkeypatch.delenv("SHALLOWMASS_NO_FNCACHE", raising=False)
+    return tmp_path / "cache" / "casadi"
+
+
+@pytest.fixture
+def hull_table(tmp_path):
+    # the shipped table carries squat variables: used as a "hull table" (read at h/d, no shift)
+    path = tmp_path / "hull.nc"
+    shutil.copy(tables.DEFAULT_TABLE, path)
+    return path
+
+
+def test_squat_coefficients_come_with_the_cached_factor_function(cache, hull_table):
+    from shallowmass.squat_table import squat_coefficient
+
+    ship = load_ship("kvlcc2")
+    built = MMGModel(ship, table=str(hull_table))  # miss: built and written
+    assert len(list(cache.glob("*.json"))) == 1
+    hit = MMGModel(ship, table=str(hull_table))  # hit: the squat fields come from the entry
+    tab = tables.load_table(hull_table)
+    LB, Bd = ship.L / ship.B, ship.B / ship.d
+    for m in (built, hit):
+        assert m.ship.squat_source.startswith("table")
+        assert m.ship.squat_h_over_d  # the table's finite nodes h/d > 1
+        for i, h in enumerate(m.ship.squat_h_over_d):
+            # independent path: the table's numpy lookup at the ship's ratios (tolerance: round-off)
+            assert m.ship.squat_C_s[i] == pytest.approx(squat_coefficient(tab, "C_s", LB, Bd, h), rel=1e-12)
+            assert m.ship.squat_C_theta[i] == pytest.approx(
+                squat_coefficient(tab, "C_theta", LB, Bd, h), rel=1e-12, abs=1e-15)
+    assert hit.ship == built.ship
+    # the deep-water model reads only the squat data from the table, through the same entry
+    deep = MMGModel(ship, model="deep", table=str(hull_table))
+    assert deep.ship == built.ship and len(list(cache.glob("*.json"))) == 1
+    # no table: the ship file's own [squat] data, and the chart read with the C_b shift --
+    # the same file as the shipped chart, but another entry (how the table is read is in the key)
+    plain = MMGModel(ship)
+    assert plain.ship.squat_C_s == ship.squat_C_s
+    assert plain.inertia_source.shift > 0.0 and built.inertia_source.shift == 0.0
+    assert len(list(cache.glob("*.json"))) == 2
+
+
+def test_entry_with_foreign_squat_fields_is_rebuilt(cache, hull_table):
+    ship = load_ship("kvlcc2")
+    ref = MMGModel(ship, table=str(hull_table)).ship
+    (entry,) = cache.glob("*.json")
+    doc = json.loads(entry.read_text())
+    doc["body"]["squat"]["squat_bogus"] = 1.0
+    doc["sha256"] = fncache._sha(json.dumps(doc["body"], sort_keys=True).encode())  # checksum valid
+    entry.write_text(json.dumps(doc))
+    with pytest.warns(fncache.FunctionCacheWarning, match="unusable"):
+        again = MMGModel(ship, table=str(hull_table)).ship
+    assert again == ref
+
+
+_PROBE = textwrap.dedent("""
+    import contextlib, io, json, sys
+    from maneuver.cli import main
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        rc = main({argv!r})
+    print(json.dumps({{"rc": rc, "heavy": sorted(m for m in ("xarray", "pandas", "netCDF4", "h5netcdf", "scipy")
+                                              if m in sys.modules), "out": json.loads(out.getvalue())}}))
+""")
+
+
+def test_table_command_line_on_a_cache_hit_imports_no_xarray(tmp_path, hull_table):
+    argv = ["turning", "--ship", "kvlcc2", "--h-over-d", "inf", "1.5", "--table", str(hull_table), "--json"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "SHALLOWMASS_CACHE": str(tmp_path / "cache")}
+    env.pop("SHALLOWMASS_NO_FNCACHE", None)
+    code = _PROBE.format(argv=argv)
+
+    def run(**extra):
+        p = subprocess.run([sys.executable, "-c", code], env={**env, **extra}, capture_output=True, text=True,
+                           timeout=600, cwd=tmp_path)
+        assert p.returncode == 0, p.stderr[-2000:]
+        return json.loads(p.stdout.strip().splitlines()[-1])
+
+    first = run()  # fills the cache (reads the table: xarray)
+    warm = run()
+    assert warm["rc"] == 0 and warm["heavy"] == []
+    uncached = run(SHALLOWMASS_NO_FNCACHE="1")  # the reference: the table read every time
+    assert "xarray" in uncached["heavy"]
+    # the cached path gives the uncached path's numbers exactly (squat included)
+    assert warm["out"] == uncached["out"] == first["out"]
+    assert warm["out"]["results"][1]["max_bow_sinkage_m"] > 0.0
