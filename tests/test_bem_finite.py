@@ -123,10 +123,11 @@ def test_regular_part_centroid_rule_is_enough():
 
 def test_numba_kernel_and_green_object_agree():
     # Two back ends of the regular part: the green helper's numba kernel in the numba loop,
-    # and the FastGreen object through the numpy path; same numbers to 1e-9.
+    # and the FastGreen object through the numpy path (direct calls, no table: with the
+    # table both go through the compiled lookup, tests/test_green_custom.py); same numbers to 1e-9.
     m = ellipsoid_body(1.5, 1.0, 1.0, 6)
     a = _diag(_solve(m, h_over_d=1.5, heave_c1_zero=True, regular_table=False), "mu")
-    b = _diag(_solve(m, h_over_d=1.5, heave_c1_zero=True, green=FastGreen(1.5)), "mu")
+    b = _diag(_solve(m, h_over_d=1.5, heave_c1_zero=True, green=FastGreen(1.5), regular_table=False), "mu")
     assert np.allclose(a, b, rtol=1e-9, atol=1e-12)
 
 

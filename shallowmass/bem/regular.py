@@ -10,23 +10,57 @@ point P: R = |P − Q'|_horizontal, Z = z_P − z_Q', and
 
     ∂f_reg/∂n_Q = n'·∇_Q' f_reg = −F_R (Δx n'_x + Δy n'_y)/R − F_Z n'_z,  Δ = P − Q'.
 
-Two back ends: the numba kernel ``shallowmass.green.kernels.f_regular`` (production), or
-any green object with ``regular(R, Z) -> (F, F_R, F_Z)`` (numpy, for cross-checks).
+Back ends. With the centroid rule and ``regular_table`` (the defaults) the smooth part is
+interpolated (4×4-point cubic) from a table of (F, F_R, F_Z) built once per solve, in the
+compiled loops of _regular_numba.py: the table comes from the numba kernel
+``shallowmass.green.kernels.f_regular`` (green=None) or from ``green.regular`` evaluated
+vectorised on the table grid (any :class:`shallowmass.green.GreenFunction`), so a custom
+representation runs through the same compiled lookup. Without the table (or with the
+2×2 Gauss rule) the kernel is called for every pair: f_regular in the numba loops, or
+``green.regular`` on whole (N, N, q) arrays in numpy.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from ..errors import InputError
 
 _G = 1.0 / np.sqrt(3.0)
 
 
 def quadrature_points(corners, centroids, areas, rule="centroid"):
-    """Points (N, q, 3) [m] and weights (N, q) [m²] of the panel rule ("centroid" or
-    "gauss4": 2×2 Gauss on the bilinear map of the flat corners)."""
+    """Quadrature points and weights of the panel rule for the smooth part.
+
+    Parameters
+    ----------
+    corners : numpy.ndarray
+        (N, 4, 3) flat panel corners [m].
+    centroids : numpy.ndarray
+        (N, 3) panel centroids [m].
+    areas : numpy.ndarray
+        (N,) panel areas [m²].
+    rule : {"centroid", "gauss4"}
+        One point per panel (the centroid), or 2×2 Gauss on the bilinear map of the
+        flat corners.
+
+    Returns
+    -------
+    points : numpy.ndarray
+        (N, q, 3) quadrature points [m], q = 1 or 4.
+    weights : numpy.ndarray
+        (N, q) weights [m²], summing to the panel areas.
+
+    Raises
+    ------
+    InputError
+        For an unknown ``rule``.
+    """
     if rule == "centroid":
         return centroids[:, None, :].copy(), areas[:, None].copy()
     if rule != "gauss4":
-        raise ValueError(f"regular_rule = {rule!r} is not valid; expected 'centroid' or 'gauss4'")
+        raise InputError(f"regular_rule = {rule!r} is not valid; expected 'centroid' or 'gauss4'")
     pts, wts = [], []
     v = corners
     for xi in (-_G, _G):
@@ -45,37 +79,136 @@ MAX_TABLE_NODES = 5_000_000
 FAMILY_SIGN_INFINITE = np.array([1.0, 1.0, -1.0, -1.0])  # A, B, C, D at K = ∞
 
 
+def green_table(green, h, rmax, per_h):
+    """Table of (F, F_R, F_Z) of ``green.regular`` on the grid of the compiled lookup.
+
+    The grid is that of :func:`shallowmass.bem._regular_numba.build_table`:
+    R = (a − 1)·Δ, a = 0..nR − 1 (a ghost node at −Δ, filled by evenness in R:
+    F(−R) = F(R), F_R(−R) = −F_R(R)), Z = −2h + b·Δ, b = 0..5·per_h, Δ = h/per_h.
+    ``green.regular`` is called once, on the whole (nR, nZ) grid.
+
+    Parameters
+    ----------
+    green : shallowmass.green.GreenFunction
+        The representation (checked by :func:`shallowmass.green.check_green`).
+    h : float
+        Depth [m].
+    rmax : float
+        Largest horizontal distance [m] the table must cover.
+    per_h : int
+        Nodes per depth h in R and Z.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nR, nZ, 3) C-contiguous table.
+
+    Raises
+    ------
+    InputError
+        Naming ``green`` when ``regular`` refuses the grid or returns something other
+        than three finite arrays of the grid's shape.
+    """
+    from ..green.interface import check_regular_output
+
+    d = h / per_h
+    nr = int(math.ceil(rmax / d)) + 4
+    nz = 5 * per_h + 1
+    R = (np.arange(nr) - 1) * d
+    Z = -2.0 * h + np.arange(nz) * d
+    Rg, Zg = np.broadcast_arrays(np.abs(R)[:, None], Z[None, :])
+    where = f"the table grid R in [0, {R[-1]:.6g}] m, Z in [{Z[0]:.6g}, {Z[-1]:.6g}] m (h = {h:g} m)"
+    try:
+        out = green.regular(Rg, Zg)
+    except InputError as exc:
+        raise InputError(f"green = {green!r} cannot be evaluated on {where}: {exc}") from exc
+    F, FR, FZ = check_regular_output(green, out, Rg.shape, where)
+    tab = np.empty((nr, nz, 3))
+    tab[:, :, 0] = F
+    tab[:, :, 1] = np.where(R >= 0.0, 1.0, -1.0)[:, None] * FR
+    tab[:, :, 2] = FZ
+    return tab
+
+
 def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym, h, green=None,
                    centroid_rule=True, table=True):
-    """Fill VS, VD (2·nsym, N, N views) with the regular parts combined over the families
-    "ABCD" per symmetry image s: column 2s for K = 0 (Σ_f), 2s + 1 for K = ∞ (A + B − C − D).
+    """Fill the influence-matrix columns of the smooth part of the finite-depth G.
 
-    points (N, 3) [m]; areas (N,) [m²]; qpts (N, q, 3) [m], qwts (N, q) [m²] the panel
-    rule; normals (N, 3); transforms (4·nsym, 4) rows (s_x, s_y, s_z, o_z [m]) ordered
-    (image, family); h depth [m]; green: None for the numba kernel, else an object with
-    ``regular(R, Z)``; centroid_rule: the rule is the centroid rule at the collocation
-    points (enables the reciprocity shortcut); table: with the centroid rule, interpolate
-    the kernel from a table built once per solve (TABLE_PER_H nodes per h, cubic) instead
-    of calling it for every pair (falls back to direct calls above MAX_TABLE_NODES).
-    Returns the table spacing used [m] (0: direct calls).
+    VS, VD (2·nsym, N, N views) get the regular parts combined over the families "ABCD"
+    per symmetry image s: column 2s for K = 0 (Σ_f), 2s + 1 for K = ∞ (A + B − C − D).
+
+    Parameters
+    ----------
+    VS, VD : numpy.ndarray
+        (2·nsym, N, N) outputs: single-layer [m] and double-layer [-] contributions.
+    points : numpy.ndarray
+        (N, 3) collocation points [m] (panel centroids).
+    areas : numpy.ndarray
+        (N,) panel areas [m²].
+    qpts, qwts : numpy.ndarray
+        (N, q, 3) quadrature points [m] and (N, q) weights [m²] of the panel rule.
+    normals : numpy.ndarray
+        (N, 3) unit normals into the fluid.
+    transforms : numpy.ndarray
+        (4·nsym, 4) rows (s_x, s_y, s_z, o_z [m]) of the image maps, ordered
+        (symmetry image, family).
+    nsym : int
+        Number of symmetry images.
+    h : float
+        Depth [m], finite.
+    green : shallowmass.green.GreenFunction or None
+        None: the numba kernel ``f_regular``; else a representation of depth h whose
+        ``regular(R, Z)`` gives the smooth part (checked: :func:`~shallowmass.green.check_green`).
+    centroid_rule : bool
+        The rule is the centroid rule at the collocation points (enables the
+        reciprocity shortcut and the table).
+    table : bool
+        With the centroid rule, interpolate the smooth part from a table built once per
+        solve (TABLE_PER_H nodes per h, cubic) in the compiled loops instead of
+        evaluating it for every pair; above MAX_TABLE_NODES it falls back to direct
+        calls (numba kernel, or ``green.regular`` on whole arrays in numpy).
+
+    Returns
+    -------
+    float
+        The table spacing used [m] (0: direct calls).
+
+    Raises
+    ------
+    InputError
+        Naming ``green`` when it is not a valid representation of depth h or returns
+        unusable values.
     """
-    if green is None:
+    from ..green.interface import check_green
+
+    green = check_green(green, h)
+    if centroid_rule or green is None:
         from ._regular_numba import TABLE_PER_H, build_table, regular_centroid_numba, regular_general_numba
 
-        if centroid_rule:
-            rmax = 2.0 * float(np.max(np.hypot(points[:, 0], points[:, 1]))) + 1e-9 * h
-            d = h / TABLE_PER_H
-            if table and (rmax / d + 4) * (5 * TABLE_PER_H + 1) <= MAX_TABLE_NODES:
-                tab = build_table(h, rmax, TABLE_PER_H)
-            else:
-                tab, d = np.zeros((0, 0, 3)), 0.0
+    if centroid_rule:
+        rmax = 2.0 * float(np.max(np.hypot(points[:, 0], points[:, 1]))) + 1e-9 * h
+        d = h / TABLE_PER_H
+        if table and (rmax / d + 4) * (5 * TABLE_PER_H + 1) <= MAX_TABLE_NODES:
+            tab = build_table(h, rmax, TABLE_PER_H) if green is None else green_table(green, h, rmax, TABLE_PER_H)
             regular_centroid_numba(VS, VD, points, areas, normals, transforms, FAMILY_SIGN_INFINITE,
                                    nsym, h, tab, d)
             return d
-        else:
-            regular_general_numba(VS, VD, points, qpts, qwts, normals, transforms,
-                                  FAMILY_SIGN_INFINITE, nsym, h)
+        if green is None:
+            regular_centroid_numba(VS, VD, points, areas, normals, transforms, FAMILY_SIGN_INFINITE,
+                                   nsym, h, np.zeros((0, 0, 3)), 0.0)
+            return 0.0
+    elif green is None:
+        regular_general_numba(VS, VD, points, qpts, qwts, normals, transforms,
+                              FAMILY_SIGN_INFINITE, nsym, h)
         return 0.0
+    _regular_values_numpy(VS, VD, points, qpts, qwts, normals, transforms, green)
+    return 0.0
+
+
+def _regular_values_numpy(VS, VD, points, qpts, qwts, normals, transforms, green):
+    """Direct evaluation of ``green.regular`` on the (N, N, q) arrays of every image map."""
+    from ..green.interface import check_regular_output
+
     VS[...] = 0.0
     VD[...] = 0.0
     for t, (sx, sy, sz, oz) in enumerate(transforms):
@@ -86,7 +219,8 @@ def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym,
         dy = points[:, None, None, 1] - q[None, :, :, 1]
         Z = points[:, None, None, 2] - q[None, :, :, 2]
         R = np.hypot(dx, dy)
-        F, FR, FZ = green.regular(R, Z)
+        F, FR, FZ = check_regular_output(green, green.regular(R, Z), R.shape,
+                                         f"the panel pairs of image map {t}")
         with np.errstate(invalid="ignore", divide="ignore"):
             radial = np.where(R > 0, FR / np.where(R > 0, R, 1.0), 0.0)
         dn = -radial * (dx * nimg[None, :, None, 0] + dy * nimg[None, :, None, 1]) \
@@ -97,4 +231,3 @@ def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym,
         VD[2 * s] += dv
         VS[2 * s + 1] += FAMILY_SIGN_INFINITE[f] * sv
         VD[2 * s + 1] += FAMILY_SIGN_INFINITE[f] * dv
-    return 0.0

@@ -1,8 +1,8 @@
-"""Common interface of the representations of f(R, Z; h) (docs/architecture.md)."""
+"""Shared pieces of the shipped representations of f(R, Z; h): the solid harmonics of
+the image tail and the template class (the public interface: :mod:`.interface`)."""
 import numpy as np
 
-from ..errors import InputError
-from ._validate import check_points
+from .interface import GreenFunction, source_term
 
 
 def solid_harmonics(R, Z, kmax):
@@ -20,37 +20,29 @@ def solid_harmonics(R, Z, kmax):
     return P, D
 
 
-class Representation:
-    """Base: ``evaluate(R, Z) -> (f, f_R, f_Z)`` and ``regular(R, Z)`` for the part
-    ``f - 1/sqrt(R^2 + Z^2)``. R [m] >= 0, Z [m]; results in [1/m], [1/m^2]."""
-
-    #: |Z| / h allowed by this representation (None: any finite Z)
-    z_limit = None
+class Representation(GreenFunction):
+    """Template of the shipped representations: :meth:`regular` checks the points and
+    calls ``_regular(R, Z)`` (float arrays of one shape, already checked), which each
+    representation implements. R [m] >= 0, Z [m]; results in [1/m], [1/m^2]."""
 
     def _points(self, R, Z):
-        h = getattr(self, "h", None)
-        zl = self.z_limit if h is not None and np.isfinite(h) else None
-        return check_points(R, Z, h, zl)
+        return self.points(R, Z)
 
-    @staticmethod
-    def _source_term(R, Z):
-        """1/rho and its gradient; refuses rho = 0 where f itself is infinite."""
-        rho2 = R * R + Z * Z
-        if np.any(rho2 == 0.0):
-            raise InputError("f(R, Z) is singular at R = Z = 0 (the source point); use regular()")
-        inv = 1.0 / np.sqrt(rho2)
-        inv3 = inv**3
-        return inv, -R * inv3, -Z * inv3
+    _source_term = staticmethod(source_term)
 
     def evaluate(self, R, Z):
-        R, Z = self._points(R, Z)
-        s, sr, sz = self._source_term(R, Z)
+        R, Z = self.points(R, Z)
+        s, sr, sz = source_term(R, Z)
         F, Fr, Fz = self._regular(R, Z)
         return F + s, Fr + sr, Fz + sz
 
+    evaluate.__doc__ = GreenFunction.evaluate.__doc__
+
     def regular(self, R, Z):
-        R, Z = self._points(R, Z)
+        R, Z = self.points(R, Z)
         return self._regular(R, Z)
+
+    regular.__doc__ = GreenFunction.regular.__doc__
 
     def _regular(self, R, Z):  # pragma: no cover - abstract
         raise NotImplementedError

@@ -29,6 +29,7 @@ def check_points(R, Z, h=None, z_limit=None):
     except ValueError as exc:
         raise InputError(f"R and Z cannot be broadcast together: {exc}") from None
     _check_array("R", R, 0.0, None)
-    zl = None if z_limit is None else z_limit * h
+    # a few ulps of slack: grids such as -2h + k (h/40) reach 3h only up to rounding
+    zl = None if z_limit is None else z_limit * h * (1.0 + 1e-12)
     _check_array("Z", Z, None if zl is None else -zl, zl)
     return R, Z
