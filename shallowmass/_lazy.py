@@ -12,8 +12,35 @@ import importlib
 
 
 def lazy_exports(package: str, namespace: dict, where: dict):
-    """(__getattr__, __dir__) for ``package`` whose public names live in ``where``
-    (name -> module: "sub" for ``package.sub``, or an absolute "pkg.mod")."""
+    """The module-level ``__getattr__`` and ``__dir__`` of a lazily re-exporting package.
+
+    Parameters
+    ----------
+    package : str
+        The package's ``__name__``.
+    namespace : dict
+        The package's ``globals()``; a name, once imported, is stored there so that
+        later look-ups do not come back to ``__getattr__``.
+    where : dict of str to str
+        Public name -> module that defines it: ``"sub"`` for ``package.sub``, or an
+        absolute dotted name ``"pkg.mod"`` (any name with a dot is taken as absolute).
+
+    Returns
+    -------
+    __getattr__ : callable
+        ``__getattr__(name)``: imports ``name`` from its module on first use; raises
+        ``AttributeError`` (the usual message) for a name not in ``where``.
+    __dir__ : callable
+        ``__dir__()``: the sorted union of the package's globals and its ``__all__``.
+
+    Examples
+    --------
+    In a package's ``__init__.py``::
+
+        __all__ = ["solve", "load_table"]
+        __getattr__, __dir__ = lazy_exports(__name__, globals(),
+                                            {"solve": "bem", "load_table": "tables"})
+    """
 
     def __getattr__(name):
         module = where.get(name)

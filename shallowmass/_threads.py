@@ -16,8 +16,20 @@ SINGLE_THREAD_MAX_UNKNOWNS = 2000
 
 
 def blas_threads_for(n_unknowns: int):
-    """Context manager: one BLAS thread for ``n_unknowns <= SINGLE_THREAD_MAX_UNKNOWNS``,
-    the library default above (and without threadpoolctl)."""
+    """Context manager that limits BLAS to one thread for a small dense system.
+
+    Parameters
+    ----------
+    n_unknowns : int
+        Size of the linear system [unknowns], >= 0.
+
+    Returns
+    -------
+    contextlib.AbstractContextManager
+        ``threadpoolctl.threadpool_limits(limits=1, user_api="blas")`` for
+        ``n_unknowns <= SINGLE_THREAD_MAX_UNKNOWNS``; a no-op context above (the
+        library's default threads pay off there) and when threadpoolctl is missing.
+    """
     if n_unknowns > SINGLE_THREAD_MAX_UNKNOWNS:
         return contextlib.nullcontext()
     try:

@@ -30,7 +30,18 @@ ENV_VAR = "SHALLOWMASS_CACHE"
 
 
 def cache_root() -> pathlib.Path:
-    """The cache directory of the distribution (not created by this call)."""
+    """The cache directory of the distribution; not created by this call.
+
+    ``$SHALLOWMASS_CACHE`` (``~`` expanded, made absolute against the working
+    directory) when set and not empty; else the platform's user cache directory +
+    ``shallowmass`` (see the module docstring). A relative ``$XDG_CACHE_HOME`` is
+    ignored, as the XDG specification asks.
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute cache root.
+    """
     env = os.environ.get(ENV_VAR)
     if env:
         return pathlib.Path(env).expanduser().absolute()
@@ -46,10 +57,27 @@ def cache_root() -> pathlib.Path:
 
 
 def cache_dir(*parts: str, create: bool = True) -> pathlib.Path:
-    """``cache_root() / parts...``, created (with parents) unless ``create=False``.
+    """A subdirectory of the cache root, created with its parents unless asked not to.
 
-    Raises OSError if it cannot be created; the message names the directory and
-    the variable that moves it.
+    Parameters
+    ----------
+    *parts : str
+        Path components below :func:`cache_root`, e.g. ``"numba"`` or
+        ``"casadi", "v3"``; none gives the root itself.
+    create : bool, optional
+        Create the directory (``mkdir(parents=True, exist_ok=True)``, safe when
+        several processes race). Default True.
+
+    Returns
+    -------
+    pathlib.Path
+        ``cache_root() / parts...``.
+
+    Raises
+    ------
+    OSError
+        If the directory cannot be created; the message names the directory and the
+        variable :data:`ENV_VAR` that moves it.
     """
     path = cache_root().joinpath(*parts)
     if create:

@@ -16,6 +16,25 @@ COMMANDS = ("solve", "table", "estimate", "reproduce", "squat")
 
 
 def build_parser():
+    """The ``shallowmass`` argument parser with one sub-command per module of ``COMMANDS``.
+
+    Each ``shallowmass.commands.<name>`` module adds its sub-command with
+    ``register(subparsers)``. A command module that does not exist (a distribution
+    without it) is skipped; any other import failure inside it propagates, because
+    that is a broken installation, not a missing command.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser; ``parse_args`` gives a namespace whose ``func(args)`` runs the
+        command.
+
+    Raises
+    ------
+    ImportError
+        If a command module exists but fails to import (:func:`main` reports it as
+        an internal error, exit status 1).
+    """
     p = argparse.ArgumentParser(prog="shallowmass", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
     for name in COMMANDS:
@@ -30,6 +49,28 @@ def build_parser():
 
 
 def main(argv=None):
+    """Run the command line and return its exit status; never raises for user errors.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments without the program name; None (default) reads ``sys.argv``.
+
+    Returns
+    -------
+    int
+        0 on success (or the command's own status); 2 for an error in the user's
+        input (``ShallowmassError``, ``ValueError``, ``OSError``, including a missing
+        optional dependency), printed as one line on stderr; 1 when a module of the
+        package fails to import (a broken or shadowed installation, named in the
+        line); 130 after Ctrl-C (128 + SIGINT), with one line saying what was kept.
+
+    Raises
+    ------
+    SystemExit
+        From argparse for ``--help`` (status 0) and for unknown or missing
+        arguments (status 2, with argparse's usage message).
+    """
     try:
         parser = build_parser()
     except ImportError as exc:  # the package itself is broken: exit 1, never "your input"

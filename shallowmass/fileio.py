@@ -42,10 +42,29 @@ def _pid_alive(pid: int) -> bool:
 
 
 def remove_stale_temporaries(path) -> list:
-    """Remove the temporaries that an atomic write of ``path`` left behind when its
-    process was killed: ``.NAME.HOST.PID.XXXXXXXX.SUFFIX`` of this host whose PID no
-    longer runs, and the older ``.NAME.XXXXXXXX.SUFFIX`` once older than STALE_SECONDS.
-    Returns the removed paths. Only names this module makes are touched."""
+    """Remove the temporaries that killed atomic writes of ``path`` left behind.
+
+    Two kinds of name are removed, and only names this module makes are touched:
+    ``.NAME.HOST.PID.XXXXXXXX.SUFFIX`` of this host whose PID no longer runs, and the
+    older naming ``.NAME.XXXXXXXX.SUFFIX`` once older than :data:`STALE_SECONDS`.
+    A temporary of another host, or of a process that still runs, is left alone (it
+    may be a write in progress).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The final file whose leftover temporaries are removed (it need not exist).
+
+    Returns
+    -------
+    list of str
+        The removed paths (empty if none, or if the directory cannot be listed).
+
+    Notes
+    -----
+    Errors of the file system (a vanished or unreadable entry) are skipped, never
+    raised: cleaning up is a courtesy of the next write, not a condition for it.
+    """
     path = pathlib.Path(path)
     suffix = path.suffix or ".tmp"
     head = f".{path.name}."
@@ -74,9 +93,32 @@ def remove_stale_temporaries(path) -> list:
 
 
 def check_writable(path, name="path") -> pathlib.Path:
-    """InputError unless a file can be written at ``path`` (checked before long work):
-    the name is not empty and not a directory, and the nearest existing ancestor is a
-    directory in which a file can be created. ``name`` labels the message (e.g. --out)."""
+    """Check that a file can be written at ``path``, before long work starts.
+
+    The name must not be empty nor a directory, and the nearest existing ancestor
+    must be a directory in which a file can be created (probed with a temporary file
+    that is removed again). Missing parent directories are not created here.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to be written; ``~`` is expanded.
+    name : str, optional
+        Label of the parameter in the error message (e.g. ``"--out"``). Default
+        ``"path"``.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` with ``~`` expanded.
+
+    Raises
+    ------
+    InputError
+        If ``path`` is empty, is a directory, its nearest existing ancestor is not a
+        directory, or no file can be created there (the message names ``name``, the
+        value and the reason).
+    """
     from .errors import InputError
 
     if str(path).strip() == "":
@@ -101,10 +143,37 @@ def check_writable(path, name="path") -> pathlib.Path:
 
 @contextlib.contextmanager
 def atomic_path(path):
-    """Yield a temporary path beside ``path``; when the block succeeds the file there
-    replaces ``path``, otherwise it is removed and the exception propagates. The
-    temporary is named ``.NAME.HOST.PID.XXXXXXXX.SUFFIX``, so a later write of the same
-    file removes what a killed writer left (remove_stale_temporaries)."""
+    """Context manager: write to a temporary beside ``path``, then move it into place.
+
+    When the ``with`` block succeeds the temporary gets the usual file mode (what
+    ``open()`` would give under the umask, not mkstemp's 0600) and replaces ``path``
+    with ``os.replace``; otherwise it is removed and the exception propagates. The
+    temporary is named ``.NAME.HOST.PID.XXXXXXXX.SUFFIX`` and keeps the real suffix
+    (meshio and matplotlib choose the format by it), so a later write of the same
+    file removes what a killed writer left (:func:`remove_stale_temporaries`, called
+    first).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The final file; its directory must exist.
+
+    Yields
+    ------
+    str
+        The temporary path to write the complete file to.
+
+    Raises
+    ------
+    OSError
+        If the temporary cannot be created or the rename fails (from ``tempfile`` or
+        ``os.replace``); any exception of the block propagates unchanged.
+
+    Examples
+    --------
+    >>> with atomic_path("k_table.nc") as tmp:  # doctest: +SKIP
+    ...     dataset.to_netcdf(tmp)
+    """
     path = pathlib.Path(path)
     remove_stale_temporaries(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.{_host_tag()}.{os.getpid()}.",
@@ -121,7 +190,21 @@ def atomic_path(path):
 
 
 def write_bytes_atomic(path, data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (flushed to disk before the rename)."""
+    """Write ``data`` to ``path`` atomically, flushed to disk before the rename.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write; its directory must exist.
+    data : bytes
+        The complete contents.
+
+    Raises
+    ------
+    OSError
+        If the file cannot be written (see :func:`atomic_path`); ``path`` is then
+        left as it was.
+    """
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as fh:
             fh.write(data)
@@ -130,5 +213,19 @@ def write_bytes_atomic(path, data: bytes) -> None:
 
 
 def write_text_atomic(path, text: str) -> None:
-    """Write ``text`` (UTF-8, newlines as given) to ``path`` atomically."""
+    """Write ``text`` to ``path`` atomically, UTF-8 encoded, newlines as given.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write; its directory must exist.
+    text : str
+        The complete contents.
+
+    Raises
+    ------
+    OSError
+        If the file cannot be written (see :func:`atomic_path`); ``path`` is then
+        left as it was.
+    """
     write_bytes_atomic(path, text.encode("utf-8"))

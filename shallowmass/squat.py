@@ -127,12 +127,37 @@ def _tangent_basis(n):
 
 
 def vertex_values(vertices, faces, values, normals, centroids, areas, only=None):
-    """Values at the mesh vertices from the panel-centroid ``values``: per vertex a
-    linear least-squares fit a + g·ξ in its tangent plane (area-weighted mean normal)
-    over the panels that share it (its dual cell, which surrounds it in every
-    direction however stretched the panels are); the value is a. Where the fit is
-    degenerate (fewer than three panels, or their centroids on one line) the mean of
-    the panel values is used. ``only``: boolean mask of the vertices wanted (others NaN)."""
+    """Values at the mesh vertices from values at the panel centroids.
+
+    Per vertex, a linear least-squares fit a + g·ξ in its tangent plane (normal: the
+    area-weighted mean of the panel normals) over the panels that share it (its dual
+    cell, which surrounds it in every direction however stretched the panels are); the
+    value is a. The offsets ξ are scaled per vertex, so the fit is scale-free. Where
+    the fit is degenerate (fewer than three panels, or their centroids on one line)
+    the mean of the panel values is used.
+
+    Parameters
+    ----------
+    vertices : ndarray, shape (n_vertices, 3)
+        Vertex coordinates [m].
+    faces : ndarray of int, shape (n_panels, 4)
+        Vertex indices of each panel (a triangle repeats a corner; it counts once).
+    values : ndarray, shape (n_panels,)
+        Value at each panel centroid [any unit u, e.g. m for the potential φ₁].
+    normals : ndarray, shape (n_panels, 3)
+        Unit panel normals [-].
+    centroids : ndarray, shape (n_panels, 3)
+        Panel centroids [m].
+    areas : ndarray, shape (n_panels,)
+        Panel areas [m²] (weights of the mean normal).
+    only : ndarray of bool, shape (n_vertices,), optional
+        Vertices wanted; the others are skipped and come out NaN. Default: all.
+
+    Returns
+    -------
+    ndarray, shape (n_vertices,)
+        Value at each vertex [u]; NaN for a vertex of no (wanted) panel.
+    """
     nv = len(vertices)
     keep = (faces != np.roll(faces, 1, axis=1)).ravel()  # a triangle repeats a corner: once
     if only is not None:
@@ -170,9 +195,29 @@ def vertex_values(vertices, faces, values, normals, centroids, areas, only=None)
 
 
 def green_gauss_gradient(corners, normals, areas, corner_values):
-    """Surface gradient on flat panels from corner values (n, 4):
-    (1/A) Σ_edges ½(φ_a + φ_b)(e × n); exact for a linear φ (a repeated corner of a
-    triangle gives a zero-length edge)."""
+    """Surface gradient on flat panels from values at their corners (Green–Gauss).
+
+    ∇_s φ = (1/A) Σ_edges ½(φ_a + φ_b)(e × n), with e the edge from corner a to b and
+    e × n its outward in-plane normal times its length; exact for a linear φ. A
+    repeated corner of a triangle gives a zero-length edge and no contribution.
+
+    Parameters
+    ----------
+    corners : ndarray, shape (n_panels, 4, 3)
+        Corners of the flat panels [m], in the order that makes ``normals`` point out
+        of the body.
+    normals : ndarray, shape (n_panels, 3)
+        Unit panel normals [-].
+    areas : ndarray, shape (n_panels,)
+        Panel areas [m²], > 0.
+    corner_values : ndarray, shape (n_panels, 4)
+        Value at each corner [any unit u].
+
+    Returns
+    -------
+    ndarray, shape (n_panels, 3)
+        Tangential gradient on each panel [u/m].
+    """
     e = np.roll(corners, -1, axis=1) - corners  # edge k: corner k → k+1
     avg = 0.5 * (corner_values + np.roll(corner_values, -1, axis=1))
     m = np.cross(e, normals[:, None, :])  # outward in-plane edge normal × edge length
@@ -180,16 +225,43 @@ def green_gauss_gradient(corners, normals, areas, corner_values):
 
 
 def ring_gradient(faces, values, normals, centroids, rows):
-    """Surface gradient at the centroids of panels ``rows`` by a quadratic least-squares
-    fit, in the panel's tangent plane, to the centroid values of its one-ring (the
-    panels that share a vertex with it, itself included).
+    """Surface gradient at panel centroids by a quadratic least-squares fit over the one-ring.
 
-    The in-plane offsets are whitened per panel (their 2×2 second-moment matrix mapped
-    to the identity) before the quadratic basis 1, u, w, u², uw, w² is formed, so a
-    stencil of panels stretched 10:1 is as well conditioned as a square one; the value
-    of the gradient does not depend on that linear change of coordinates. Truncation
-    error O(h²) for any stencil that determines the fit; where it does not (fewer
-    than six panels, or collinear centroids) a linear fit is used.
+    The fit is made in each panel's tangent plane to the centroid values of its
+    one-ring (the panels that share a vertex with it, itself included). The in-plane
+    offsets are whitened per panel (their 2×2 second-moment matrix mapped to the
+    identity) before the quadratic basis 1, u, w, u², uw, w² is formed, so a stencil
+    of panels stretched 10:1 is as well conditioned as a square one; the value of the
+    gradient does not depend on that linear change of coordinates. Truncation error
+    O(h²) for any stencil that determines the fit; where it does not (fewer than
+    seven panels, one more than the six coefficients, or a Jacobi-scaled condition
+    number above 1e8, e.g. collinear centroids) a linear fit is used. This is the
+    independent cross-check of the default vertex scheme
+    (``surface_velocity(..., scheme="ring")``).
+
+    Parameters
+    ----------
+    faces : ndarray of int, shape (n_panels, 4)
+        Vertex indices of each panel (welded: shared vertices have one index).
+    values : ndarray, shape (n_panels,)
+        Value at each panel centroid [any unit u].
+    normals : ndarray, shape (n_panels, 3)
+        Unit panel normals [-].
+    centroids : ndarray, shape (n_panels, 3)
+        Panel centroids [m].
+    rows : array_like of int, shape (m,)
+        Indices of the panels at which the gradient is wanted.
+
+    Returns
+    -------
+    ndarray, shape (m, 3)
+        Tangential gradient at the centroid of each panel of ``rows`` [u/m].
+
+    Raises
+    ------
+    InputError
+        If some panel has no stencil that determines even the linear fit (isolated
+        or degenerate panels); the message gives their number.
     """
     import scipy.sparse as sp
 
@@ -242,13 +314,31 @@ def ring_gradient(faces, values, normals, centroids, rows):
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
 class SurfaceFlow:
-    """Steady double-body flow on the stored panels of the hull, per unit speed U = 1 m/s
-    (the images in the mesh's mirror planes follow by symmetry: |v| and p are even).
+    """Steady double-body flow on the stored panels of a hull, per unit speed U = 1 m/s.
 
-    centroids, normals [m, -] (n, 3), areas [m²] (n,) of the flat panels; velocity
-    (n, 3): relative (ship-frame) velocity over U [-], tangential; cp (n,): pressure
-    coefficient 1 − |v/U|² [-]; potential (n,): φ₁ at the centroids [m]; symmetry: the
-    mesh's mirror planes; corners (n, 4, 3): the mesh corners (not flattened) [m].
+    The result of :func:`surface_velocity`. Only the stored panels are held: the
+    images in the mesh's mirror planes follow by symmetry (|v| and p are even).
+
+    Attributes
+    ----------
+    centroids : ndarray, shape (n, 3)
+        Centroids of the flat panels [m] (solver frame: x forward, z down).
+    normals : ndarray, shape (n, 3)
+        Unit normals of the flat panels, out of the hull into the fluid [-].
+    areas : ndarray, shape (n,)
+        Areas of the flat panels [m²].
+    velocity : ndarray, shape (n, 3)
+        Relative (ship-frame) velocity over U [-], tangential to the hull.
+    cp : ndarray, shape (n,)
+        Pressure coefficient (p − p∞)/(½ρU²) = 1 − |v/U|² [-] (Bernoulli).
+    potential : ndarray, shape (n,)
+        Surge potential φ₁ per unit velocity at the centroids [m].
+    symmetry : tuple of str
+        The mesh's mirror planes (``"y"``, ``"x"``).
+    corners : ndarray, shape (n, 4, 3)
+        The mesh's panel corners as stored (not flattened) [m].
+    speed : ndarray, shape (n,)
+        |v|/U per panel [-] (property).
     """
 
     centroids: np.ndarray
@@ -262,18 +352,44 @@ class SurfaceFlow:
 
     @property
     def speed(self) -> np.ndarray:
-        """|v|/U [-] per panel."""
+        """Relative flow speed over the ship speed, |v|/U [-], per panel (shape (n,))."""
         return np.linalg.norm(self.velocity, axis=1)
 
 
 def surface_velocity(mesh, potential, *, scheme="vertex") -> SurfaceFlow:
-    """Relative velocity and pressure coefficient on the hull of the steady flow past
-    ``mesh`` moving ahead (+x) at unit speed, from its K = 0 surge potential.
+    """Relative velocity and pressure coefficient on a hull moving ahead at unit speed.
 
-    mesh      : the shallowmass.mesh.Mesh the potential was solved on (any symmetry).
-    potential : (n_stored,) φ₁ per unit velocity at the stored panels [m], e.g.
-                ``solve(mesh, limits=("zero",), return_potentials=True)["potential"]
-                .sel(limit="zero", mode=1)``.
+    The steady flow past ``mesh`` moving ahead (+x) at U = 1 m/s, from its K = 0
+    surge potential φ₁: v/U = ∇_s φ₁ − (x̂ − n_x n), tangential because ∂φ₁/∂n = n_x.
+    ∇_s φ₁ is taken on the double body (the stored panels, their images in the mesh's
+    mirror planes with the parities of surge, and the image in the lid z = 0, across
+    which the K = 0 flow is smooth); see the module docstring for the two steps of the
+    default scheme and why nearest-centroid least squares are not used.
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        The mesh the potential was solved on (any symmetry).
+    potential : array_like, shape (n_panels,)
+        φ₁ per unit velocity at the stored panels [m], finite, e.g.
+        ``solve(mesh, limits=("zero",), return_potentials=True)["potential"]
+        .sel(limit="zero", mode=1)``.
+    scheme : {"vertex", "ring"}, optional
+        Surface gradient: ``"vertex"`` (default; vertex values by
+        :func:`vertex_values`, then :func:`green_gauss_gradient`, second order on
+        smooth meshes) or ``"ring"`` (:func:`ring_gradient`, the cross-check).
+
+    Returns
+    -------
+    SurfaceFlow
+        Velocity, pressure coefficient and panel geometry on the stored panels.
+
+    Raises
+    ------
+    InputError
+        If ``potential`` does not have one value per stored panel or is not finite,
+        if ``scheme`` is not one of the two, or (``"ring"``) if a panel has no usable
+        stencil.
     """
     phi = np.asarray(potential, float)
     if phi.shape != (mesh.n_panels,):
@@ -303,10 +419,31 @@ PRESSURES = ("bernoulli", "linear")
 
 
 def pressure_coefficient(flow: SurfaceFlow, pressure="bernoulli"):
-    """(p − p∞)/(½ρU²) per panel: "bernoulli" 1 − |v/U|² (the steady double-body flow),
-    "linear" 2 ∂φ₁/∂x (Tuck's linearisation, p = ρU u with u the perturbation velocity:
-    drops the quadratic ½ρU²|∇φ₁|², which is singular at sharp edges of a hull such as
-    a stem or forefoot, where the full Bernoulli force then grows under refinement)."""
+    """Pressure coefficient (p − p∞)/(½ρU²) per panel, Bernoulli or linearised.
+
+    ``"bernoulli"``: 1 − |v/U|², the exact pressure of the steady double-body flow.
+    ``"linear"``: 2 ∂φ₁/∂x, Tuck's linearisation p = ρU u with u the perturbation
+    velocity. It drops the quadratic term ½ρU²|∇φ₁|², which is singular at sharp
+    edges of a hull such as a stem or forefoot, where the full Bernoulli force then
+    grows under refinement.
+
+    Parameters
+    ----------
+    flow : SurfaceFlow
+        The flow from :func:`surface_velocity`.
+    pressure : {"bernoulli", "linear"}, optional
+        Which pressure (see above). Default ``"bernoulli"``.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Pressure coefficient per stored panel [-].
+
+    Raises
+    ------
+    InputError
+        If ``pressure`` is not one of :data:`PRESSURES`.
+    """
     if pressure == "bernoulli":
         return flow.cp
     if pressure == "linear":
@@ -316,9 +453,32 @@ def pressure_coefficient(flow: SurfaceFlow, pressure="bernoulli"):
 
 
 def pressure_loads(flow: SurfaceFlow, pressure="bernoulli"):
-    """(F_z, M_y) / (ρU²) [m², m³] of the pressure ½ρU² cp: F_z = −∫ p n_z dS (down),
-    M_y = −∫ p (z n_x − x n_z) dS (bow up), over the complete wetted hull; ``pressure``
-    as in :func:`pressure_coefficient`."""
+    """Vertical force and pitch moment of the flow's pressure, per ρU².
+
+    The pressure ½ρU² cp over the complete wetted hull (the stored panels and their
+    images, by parity: p and n_z are even in both mirrors, z n_x − x n_z odd in
+    x = 0), centroid rule: F_z = −∫ p n_z dS (positive down), M_y = −∫ p (z n_x −
+    x n_z) dS (positive bow up), solver frame (x forward, z down, origin on the lid).
+
+    Parameters
+    ----------
+    flow : SurfaceFlow
+        The flow from :func:`surface_velocity`.
+    pressure : {"bernoulli", "linear"}, optional
+        Which pressure, as in :func:`pressure_coefficient`. Default ``"bernoulli"``.
+
+    Returns
+    -------
+    force : float
+        F_z/(ρU²) [m²], positive down.
+    moment : float
+        M_y/(ρU²) [m³], positive bow up.
+
+    Raises
+    ------
+    InputError
+        If ``pressure`` is not valid (from :func:`pressure_coefficient`).
+    """
     x, _, z = flow.centroids.T
     nx, _, nz = flow.normals.T
     w = -0.5 * pressure_coefficient(flow, pressure) * flow.areas
@@ -331,14 +491,39 @@ def pressure_loads(flow: SurfaceFlow, pressure="bernoulli"):
 # ------------------------------------------------------------------------- hydrostatics
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Hydrostatics:
-    """Hydrostatics of a wetted hull mesh at its waterline z = 0 (solver frame, x fwd).
+    """Hydrostatics of a wetted hull mesh at its waterline z = 0.
 
-    volume [m³]; waterplane_area A_w [m²]; waterplane_moment S_w = ∫ x dA [m³];
-    waterplane_inertia I_w = ∫ x² dA about x = 0 [m⁴]; lcf x_F = S_w/A_w [m]
-    (centre of flotation); inertia_cf I_L = I_w − A_w x_F² [m⁴] about the centre of
-    flotation; bm_l = I_L/∇ [m] (longitudinal metacentric radius); kb [m] (centre of
-    buoyancy above the keel); lcb [m]; draft d [m]; x_aft, x_fore [m] (ends of the
-    wetted hull), length L = x_fore − x_aft [m], x_mid [m] (its middle).
+    The result of :func:`hydrostatics`; solver frame (x forward, z down, origin on
+    the waterline), moments about x = 0 unless stated.
+
+    Attributes
+    ----------
+    volume : float
+        Displaced volume ∇ [m³].
+    waterplane_area : float
+        Waterplane area A_w [m²].
+    waterplane_moment : float
+        First moment S_w = ∫ x dA of the waterplane about x = 0 [m³].
+    waterplane_inertia : float
+        Second moment I_w = ∫ x² dA of the waterplane about x = 0 [m⁴].
+    lcf : float
+        Longitudinal centre of flotation x_F = S_w/A_w [m].
+    inertia_cf : float
+        I_L = I_w − A_w x_F², the second moment about the centre of flotation [m⁴].
+    bm_l : float
+        Longitudinal metacentric radius BM_L = I_L/∇ [m].
+    kb : float
+        Height of the centre of buoyancy above the keel KB [m].
+    lcb : float
+        Longitudinal centre of buoyancy [m].
+    draft : float
+        Draft d [m] (the deepest corner).
+    x_aft, x_fore : float
+        Ends of the wetted hull [m].
+    length : float
+        Wetted length L = x_fore − x_aft [m] (property).
+    x_mid : float
+        Middle of the wetted length, (x_fore + x_aft)/2 [m] (property).
     """
 
     volume: float
@@ -356,10 +541,12 @@ class Hydrostatics:
 
     @property
     def length(self) -> float:
+        """Wetted length L = x_fore − x_aft [m]."""
         return self.x_fore - self.x_aft
 
     @property
     def x_mid(self) -> float:
+        """Midship, the middle (x_fore + x_aft)/2 of the wetted length [m]."""
         return 0.5 * (self.x_fore + self.x_aft)
 
 
@@ -373,12 +560,30 @@ def _projected_moments(corners):
 
 
 def hydrostatics(mesh) -> Hydrostatics:
-    """Waterplane area, centre of flotation, longitudinal metacentric radius, volume and
-    centre of buoyancy of the wetted hull ``mesh`` (any symmetry).
+    """Waterplane, centre of flotation, BM_L, volume and centre of buoyancy of a hull mesh.
 
     The waterplane integrals are those of the mesh's own waterline polygon, exactly:
     ∫_S f(x) n_z dS = ∫_waterplane f dA for the closed surface hull + waterplane, summed
-    panel by panel as the moments of each panel's projection on z = 0.
+    panel by panel as the moments of each panel's projection on z = 0 (Green's
+    theorem on its corner polygon). Volume, KB and LCB are exact for flat panels (the
+    divergence theorem on two triangles per panel, edge-midpoint rule). Moments even
+    in a mirror plane are doubled, odd ones are zero.
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        Wetted hull, waterline at z = 0, normals out of the body (any symmetry).
+
+    Returns
+    -------
+    Hydrostatics
+        Volume, waterplane moments, centres, BM_L, draft and the ends of the hull.
+
+    Raises
+    ------
+    InputError
+        If the waterplane area or the volume is not positive (not a wetted hull with
+        outward normals and its waterline at z = 0); the message names the mesh.
     """
     return _hydrostatics(np.asarray(mesh.corners, float), mesh.name, mesh.symmetry)
 
@@ -421,13 +626,40 @@ def _hydrostatics(c, name, symmetry=()) -> Hydrostatics:
 class SquatCoefficients:
     """Speed-independent squat of one hull at one depth (low-speed double-body flow).
 
-    h_over_d [-], h [m] (inf: deep water); force, moment: F_z/(ρU²) [m²], M_y/(ρU²)
-    [m³] (down, bow up); sinkage_u2 [m per (m/s)²] (midship, down) and trim_u2 [rad per
-    (m/s)²] (bow down) at F_h → 0; C_s, C_theta, C_bow, C_stern [-] (NaN in deep water)
-    with bow = C_s + C_θ/2, stern = C_s − C_θ/2; hydro: :class:`Hydrostatics`;
-    keel_x, keel_z [m]: vertices of the complete hull (for the under-keel clearance);
-    kg [m] or None; pressure ("bernoulli" or "linear"); panels; seconds: {"solve",
-    "squat"} wall times [s].
+    The result of :func:`squat_coefficients`; :func:`evaluate`, :func:`squat_series`
+    and :func:`casadi_function` turn it into squat at a speed.
+
+    Attributes
+    ----------
+    h_over_d : float
+        Water depth over draft h/d [-], > 1 or inf (deep water).
+    h : float
+        Water depth [m] (inf in deep water).
+    force : float
+        F_z/(ρU²) [m²], positive down.
+    moment : float
+        M_y/(ρU²) [m³], positive bow up.
+    sinkage_u2 : float
+        Midship sinkage per U² at F_h → 0 [m/(m/s)²], positive down.
+    trim_u2 : float
+        Trim per U² at F_h → 0 [rad/(m/s)²], positive bow down.
+    C_s, C_theta : float
+        Sinkage and trim coefficients of the module docstring [-] (NaN in deep water).
+    hydro : Hydrostatics
+        Hydrostatics of the same mesh.
+    keel_x, keel_z : ndarray
+        Lower envelope of the complete hull's vertices [m]: per distinct x the
+        deepest z (for the under-keel clearance).
+    kg : float or None
+        Centre of gravity above the keel [m], None if not given (GM_L = BM_L).
+    pressure : str
+        ``"bernoulli"`` or ``"linear"``.
+    panels : int
+        Number of panels of the complete hull (images included) [-].
+    seconds : dict
+        Wall times [s] under ``"solve"`` and ``"squat"``.
+    C_bow, C_stern : float
+        Bow and stern sinkage coefficients C_s ± C_θ/2 [-] (properties).
     """
 
     h_over_d: float
@@ -448,10 +680,12 @@ class SquatCoefficients:
 
     @property
     def C_bow(self) -> float:
+        """Bow sinkage coefficient C_s + C_θ/2 [-] (NaN in deep water)."""
         return self.C_s + 0.5 * self.C_theta
 
     @property
     def C_stern(self) -> float:
+        """Stern sinkage coefficient C_s − C_θ/2 [-] (NaN in deep water)."""
         return self.C_s - 0.5 * self.C_theta
 
 
@@ -473,14 +707,45 @@ def squat_coefficients(mesh, *, h_over_d, kg=None, pressure="bernoulli", solve_r
                        **solve_kw) -> SquatCoefficients:
     """Low-speed squat of ``mesh`` at depth h = h_over_d·d from one K = 0 solve.
 
-    h_over_d     : depth over draft [-], > 1, or inf (deep water: C_s, C_θ are NaN).
-    kg           : height of the centre of gravity above the keel [m] (None: GM_L =
-                   BM_L, the ∇(KB − KG) pitch stiffness left out).
-    pressure     : "bernoulli" (the steady double-body pressure) or "linear" (Tuck's
-                   linearisation; see :func:`pressure_coefficient`).
-    solve_result : a ``solve(mesh, h_over_d=..., limits containing "zero",
-                   return_potentials=True)`` result to reuse (else it is solved here
-                   with ``limits=("zero",), deep_reference=False`` and ``solve_kw``).
+    Surface velocity (:func:`surface_velocity`), pressure loads
+    (:func:`pressure_loads`) and the heave–pitch equilibrium with the hydrostatics of
+    the same mesh, ρg [A_w, −S_w; −S_w, I_w + ∇(KB − KG)] [ζ; ϑ] = [F_z; M_y]
+    (module docstring), per U², in the limit F_h → 0.
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        Wetted hull (solver frame, z down, d = draft).
+    h_over_d : float
+        Water depth over draft h/d [-], > 1, or inf (deep water: C_s, C_θ are NaN;
+        the per-U² sinkage and trim are still given).
+    kg : float, optional
+        Height of the centre of gravity above the keel [m], > 0. None (default):
+        GM_L = BM_L, the ∇(KB − KG) pitch stiffness left out (BG ≪ BM_L: about 2 % of
+        I_w for a tanker).
+    pressure : {"bernoulli", "linear"}, optional
+        The steady double-body pressure (default) or Tuck's linearisation; see
+        :func:`pressure_coefficient`.
+    solve_result : xarray.Dataset, optional
+        A ``solve(mesh, h_over_d=h_over_d, limits=(... "zero" ...),
+        return_potentials=True)`` result to reuse. None (default): solved here with
+        ``limits=("zero",), deep_reference=False`` and ``solve_kw``.
+    **solve_kw
+        Further keyword arguments of :func:`shallowmass.bem.solve` (e.g.
+        ``green``, ``regular_rule``) when it is solved here.
+
+    Returns
+    -------
+    SquatCoefficients
+        Loads, per-U² sinkage and trim, C_s, C_θ, hydrostatics and keel points.
+
+    Raises
+    ------
+    InputError
+        If ``h_over_d`` is not > 1 (nor inf), ``pressure`` is not valid, ``kg`` is
+        not > 0 or makes the longitudinal metacentric height negative (unstable in
+        pitch), or ``solve_result`` lacks the K = 0 potential or is for another
+        h/d; from the solver for a bad mesh or option.
     """
     from .bem import solve
 
@@ -523,13 +788,45 @@ def squat_coefficients(mesh, *, h_over_d, kg=None, pressure="bernoulli", solve_r
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class SquatResult:
-    """Squat at one speed. Lengths [m], trim [rad] (positive bow down), speed [m/s].
+    """Squat at one speed: sinkage, trim and dynamic under-keel clearance.
 
-    sinkage_m (midship, positive down), bow_sinkage_m, stern_sinkage_m, ukc_m (the
-    smallest dynamic under-keel clearance h − z − s(x) over the hull), static_ukc_m
-    (h − d) are NaN when ``grounded`` (the squat would take the keel below the sea
-    bottom: no number is given); grounding_Fh, grounding_speed: where the clearance
-    reaches zero (NaN if not below F_h = 1). C_s, C_theta as in the module docstring.
+    The result of :func:`evaluate` and :func:`squat`. Lengths [m], trim [rad]
+    (positive bow down), speed [m/s]. When ``grounded`` (the squat would take the keel
+    below the sea bottom) sinkage, trim and the dynamic clearances are NaN: no number
+    is given.
+
+    Attributes
+    ----------
+    sinkage_m : float
+        Midship sinkage [m], positive down (NaN when grounded).
+    trim_rad : float
+        Trim [rad], positive bow down (NaN when grounded).
+    bow_sinkage_m, stern_sinkage_m : float
+        Sinkage at the fore and aft ends of the wetted hull [m] (NaN when grounded).
+    ukc_m : float
+        Dynamic under-keel clearance [m]: the smallest h − z − s(x) over the hull's
+        keel points (NaN when grounded).
+    static_ukc_m : float
+        Static under-keel clearance h − d [m] (always given).
+    grounded : bool
+        True if the dynamic clearance is ≤ 0.
+    Fh : float
+        Depth Froude number U/√(gh) [-], in [0, 1).
+    speed : float
+        Ship speed U [m/s].
+    h_over_d : float
+        Water depth over draft [-].
+    h : float
+        Water depth [m].
+    C_s, C_theta, C_bow, C_stern : float
+        Sinkage, trim, bow and stern coefficients of the module docstring [-].
+    tuck_factor : float
+        1/√(1 − F_h²) [-], Tuck's (1966) finite-Froude factor.
+    grounding_Fh : float
+        Depth Froude number at which the clearance reaches zero [-] (NaN if it never
+        does below F_h = 1).
+    grounding_speed : float
+        The speed of ``grounding_Fh`` [m/s] (NaN likewise).
     """
 
     sinkage_m: float
@@ -552,7 +849,13 @@ class SquatResult:
     grounding_speed: float
 
     def to_dict(self) -> dict:
-        """JSON-ready dict (NaN → None)."""
+        """The result as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+            Field name -> value, with non-finite floats (NaN, inf) as None.
+        """
         out = {}
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
@@ -580,8 +883,44 @@ def _check_speed(Fh, speed, h):
 
 
 def evaluate(coef: SquatCoefficients, *, Fh=None, speed=None) -> SquatResult:
-    """Squat at the depth Froude number ``Fh`` [-] in [0, 1) or the speed [m/s] ≥ 0
-    (exactly one) from the low-speed coefficients and Tuck's factor 1/√(1 − F_h²)."""
+    """Squat at one speed from the low-speed coefficients and Tuck's factor 1/√(1 − F_h²).
+
+    s(x) = (sinkage_u2 + (x − x_mid) trim_u2) U²/√(1 − F_h²). The grounding Froude
+    number solves F_h²/√(1 − F_h²) = a exactly (F_h⁴ + a² F_h² − a² = 0), a the
+    smallest clearance-to-sinkage ratio over the keel points.
+
+    Parameters
+    ----------
+    coef : SquatCoefficients
+        Coefficients at a finite depth, from :func:`squat_coefficients`.
+    Fh : float, optional
+        Depth Froude number U/√(gh) [-], in [0, 1).
+    speed : float, optional
+        Ship speed U [m/s], ≥ 0, giving F_h < 1. Exactly one of ``Fh`` and ``speed``.
+
+    Returns
+    -------
+    SquatResult
+        Sinkage, trim, clearances (NaN when grounded) and the grounding speed.
+
+    Raises
+    ------
+    InputError
+        If ``coef`` is not a :class:`SquatCoefficients` or is for deep water, if not
+        exactly one of ``Fh`` and ``speed`` is given, if ``speed`` < 0, or if
+        F_h ≥ 1 (supercritical: the shallow-water theory does not apply).
+
+    Warns
+    -----
+    AccuracyWarning
+        If F_h > :data:`FH_WARN` (0.7): the linear factor loses accuracy toward the
+        critical speed.
+
+    References
+    ----------
+    .. [1] Tuck, E. O. (1966). Shallow-water flows past slender bodies. Journal of
+       Fluid Mechanics 26(1), 81-95.
+    """
     if not isinstance(coef, SquatCoefficients):
         raise InputError(f"coef must be SquatCoefficients, got {type(coef).__name__}")
     if math.isinf(coef.h):
@@ -620,11 +959,51 @@ def evaluate(coef: SquatCoefficients, *, Fh=None, speed=None) -> SquatResult:
 
 
 def squat(mesh, *, h_over_d, Fh=None, speed=None, kg=None, pressure="bernoulli", **solve_kw) -> SquatResult:
-    """Sinkage, trim and dynamic under-keel clearance of ``mesh`` moving ahead in water of
-    depth h = h_over_d·d (> d) at the depth Froude number Fh [-] in [0, 1) or the speed
-    [m/s] (exactly one). kg [m] above the keel (optional, see squat_coefficients).
-    Raises InputError for F_h ≥ 1, negative speed, h ≤ d; warns (AccuracyWarning)
-    above F_h = FH_WARN."""
+    """Sinkage, trim and dynamic under-keel clearance of a hull moving ahead in shallow water.
+
+    :func:`squat_coefficients` (one K = 0 solve) followed by :func:`evaluate`. The
+    speed is checked before the solve, so a supercritical request fails at once.
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        Wetted hull (solver frame, z down, d = draft).
+    h_over_d : float
+        Water depth over draft h/d [-], > 1 (finite: squat needs a finite depth).
+    Fh : float, optional
+        Depth Froude number U/√(gh) [-], in [0, 1).
+    speed : float, optional
+        Ship speed U [m/s], ≥ 0, giving F_h < 1. Exactly one of ``Fh`` and ``speed``.
+    kg : float, optional
+        Centre of gravity above the keel [m], > 0 (see :func:`squat_coefficients`).
+    pressure : {"bernoulli", "linear"}, optional
+        Pressure of the double-body flow (see :func:`pressure_coefficient`).
+    **solve_kw
+        Further keyword arguments of :func:`shallowmass.bem.solve`.
+
+    Returns
+    -------
+    SquatResult
+        Sinkage, trim, clearances (NaN when grounded) and the grounding speed.
+
+    Raises
+    ------
+    InputError
+        If h/d ≤ 1 or is inf, F_h ≥ 1 (or a speed giving it), ``speed`` < 0, not
+        exactly one of ``Fh`` and ``speed``, or an invalid ``kg``/``pressure``.
+
+    Warns
+    -----
+    AccuracyWarning
+        If F_h > :data:`FH_WARN`.
+
+    Examples
+    --------
+    >>> from shallowmass.bem.ellipsoid import ellipsoid_body       # doctest: +SKIP
+    >>> r = squat(ellipsoid_body(5.0, 1.0, 0.4, 8, h_over_d=1.2),  # doctest: +SKIP
+    ...           h_over_d=1.2, Fh=0.3)
+    >>> r.sinkage_m, r.trim_rad, r.ukc_m                           # doctest: +SKIP
+    """
     hd = check_range("h_over_d", h_over_d, 1.0, lo_open=True)
     if Fh is not None or speed is not None:  # check the speed before the solve
         _check_speed(Fh, speed, hd * mesh.draft) if Fh is None else check_range("Fh", Fh, 0.0, 1.0, hi_open=True)
@@ -634,15 +1013,47 @@ def squat(mesh, *, h_over_d, Fh=None, speed=None, kg=None, pressure="bernoulli",
 
 # ------------------------------------------------------------------------- references
 def tuck_coefficients(x, area, beam):
-    """Tuck's (1966) slender-body shallow-water squat coefficients (C_s, C_θ) of a hull
-    with sectional area S(x) [m²] and waterline beam B(x) [m] sampled at stations x
-    [m] (increasing; S piecewise linear between them).
+    """Tuck's (1966) slender-body shallow-water squat coefficients (C_s, C_θ) of a hull.
 
-    Outer flow: the hull as sources −U S'(ξ)/h over the depth, u(x) = −U/(2πhβ) ⨍
-    S'(ξ)/(x − ξ) dξ; pressure p = ρUu on the sections; F_z = −∫ p B dx,
-    M_y = ∫ p x B dx; sinkage and trim from the waterplane of B(x) as in
-    :func:`squat_coefficients`. The result does not depend on h (C_s, C_θ of the
-    module docstring with L = x[-1] − x[0], ∇ = ∫ S dx, midship at the middle).
+    The independent reference for the BEM squat. Outer flow: the hull as sources
+    −U S'(ξ)/h over the depth, u(x) = −U/(2πhβ) ⨍ S'(ξ)/(x − ξ) dξ (the principal
+    value in closed form for S piecewise linear: Σ_k S'_k ln|(x − ξ_k)/(x − ξ_{k+1})|);
+    pressure p = ρUu on the sections; F_z = −∫ p B dx, M_y = ∫ p x B dx (8-point
+    Gauss–Legendre per interval); sinkage and trim from the waterplane of B(x) as in
+    :func:`squat_coefficients`. The result does not depend on h.
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        Stations [m], strictly increasing, n ≥ 3; S is piecewise linear between them.
+    area : array_like, shape (n,)
+        Sectional area S(x) [m²] at the stations.
+    beam : array_like, shape (n,)
+        Waterline beam B(x) [m] at the stations.
+
+    Returns
+    -------
+    C_s : float
+        Sinkage coefficient [-] of the module docstring, with L = x[-1] − x[0],
+        ∇ = ∫ S dx and midship at the middle of the stations.
+    C_theta : float
+        Trim coefficient [-] (positive bow down), same definitions.
+
+    Raises
+    ------
+    InputError
+        If ``x``, ``area``, ``beam`` are not 1-D arrays of equal length ≥ 3 with ``x``
+        strictly increasing.
+
+    Notes
+    -----
+    Every ellipsoid gives C_s = 4/π and C_θ = 0 (:data:`TUCK_ELLIPSOID_CS`),
+    independent of L/B, B/d and h/d.
+
+    References
+    ----------
+    .. [1] Tuck, E. O. (1966). Shallow-water flows past slender bodies. Journal of
+       Fluid Mechanics 26(1), 81-95.
     """
     x = np.asarray(x, float)
     s = np.asarray(area, float)
@@ -674,16 +1085,59 @@ TUCK_ELLIPSOID_CS = 4.0 / math.pi
 
 
 def icorels_bow_squat(volume, L, Fh):
-    """ICORELS (1980) bow squat [m]: 2.4 (∇/L²) F_h²/√(1 − F_h²) (PIANC 1997), i.e. a
-    bow coefficient C_bow = 2.4 for every hull. volume [m³], L = L_pp [m]."""
+    """ICORELS (1980) bow squat, 2.4 (∇/L²) F_h²/√(1 − F_h²).
+
+    An empirical reference: a bow coefficient C_bow = 2.4 for every hull (the form of
+    the module docstring), as given by PIANC (1997); valid for h/T ≈ 1.1–1.5.
+
+    Parameters
+    ----------
+    volume : float
+        Displaced volume ∇ [m³].
+    L : float
+        Length between perpendiculars L_pp [m], > 0.
+    Fh : float or array_like
+        Depth Froude number U/√(gh) [-], in [0, 1) (not checked: F_h ≥ 1 gives inf
+        or NaN).
+
+    Returns
+    -------
+    float or ndarray
+        Bow squat [m], positive down, the shape of ``Fh``.
+
+    References
+    ----------
+    .. [1] ICORELS (1980), International Commission for the Reception of Large Ships,
+       as quoted in PIANC (1997). Approach channels: a guide for design. Report of
+       PIANC-IAPH Working Group II-30.
+    """
     fh = np.asarray(Fh, float)
     return 2.4 * volume / L ** 2 * fh * fh / np.sqrt(1.0 - fh * fh)
 
 
 def barrass_max_squat(Cb, speed):
-    """Barrass's open-water maximum squat [m]: C_b V_k²/100 with V_k the speed in knots
-    (Barrass 2004, open water, blockage below 0.1); at the bow for C_b > 0.7, at the
-    stern for finer hulls. speed [m/s]."""
+    """Barrass's open-water maximum squat, C_b V_k²/100 with V_k the speed in knots.
+
+    An empirical reference for open water (blockage below 0.1; h/T ≈ 1.1–1.5); the
+    maximum is at the bow for C_b > 0.7 and at the stern for finer hulls.
+
+    Parameters
+    ----------
+    Cb : float
+        Block coefficient C_b [-].
+    speed : float or array_like
+        Ship speed [m/s] (converted to knots with 1 kn = 0.514444 m/s).
+
+    Returns
+    -------
+    float or ndarray
+        Maximum squat [m], the shape of ``speed``.
+
+    References
+    ----------
+    .. [1] Barrass, C. B. (2004). Ship Design and Performance for Masters and Mates.
+       Elsevier Butterworth-Heinemann.
+    """
     vk = np.asarray(speed, float) / 0.514444
     return Cb * vk * vk / 100.0
 
@@ -701,12 +1155,47 @@ def _table_values(co: SquatCoefficients):
 
 
 def ellipsoid_cell_squat(a, b, c, *, h_over_d, fine, n_fine, coarse=None, n_coarse=None, pressure="bernoulli"):
-    """Squat of a table cell from the solves the sweep already made (``fine`` and, for a
-    Richardson resolution, ``coarse``: ``solve_ellipsoid(..., return_potentials=True)``
-    results on ``ellipsoid_body(a, b, c, n, h_over_d=h_over_d)``). Returns a JSON-ready
-    dict with C_s, C_theta, deep_s, deep_theta and their errors (Richardson X_R =
-    X_f + (X_f − X_c)/3, error |X_f − X_R|, as for k; None where unknown or undefined).
-    h/d = 1 (keel on the bottom): no squat (all None)."""
+    """Squat coefficients of one table cell from the solves the sweep already made.
+
+    No new solve: the K = 0 potentials of the sweep's own solves are post-processed.
+    With a coarse solve the values are Richardson-extrapolated, X_R = X_f + (X_f −
+    X_c)/3, with the error estimate |X_f − X_R|, as for k.
+
+    Parameters
+    ----------
+    a, b, c : float
+        Half-length, half-beam and draft of the half ellipsoid [m], > 0.
+    h_over_d : float
+        Water depth over draft h/d [-], ≥ 1 or inf. At h/d = 1 (keel on the bottom)
+        there is no squat and every entry is None.
+    fine : xarray.Dataset
+        ``solve_ellipsoid(a, b, c, ..., return_potentials=True)`` result on
+        ``ellipsoid_body(a, b, c, n_fine, h_over_d=h_over_d)``.
+    n_fine : int
+        Resolution N of ``fine`` [-].
+    coarse : xarray.Dataset, optional
+        The same on the coarser mesh of a Richardson resolution; None (default):
+        no extrapolation and no error estimate.
+    n_coarse : int, optional
+        Resolution N of ``coarse`` [-] (required with ``coarse``).
+    pressure : {"bernoulli", "linear"}, optional
+        Pressure of the double-body flow (see :func:`pressure_coefficient`).
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``C_s``, ``C_theta`` [-] (finite depth), ``deep_s``,
+        ``deep_theta`` [-] (deep water: the limits of C·d/h, i.e.
+        s g L² d/(U²∇) and θ g L³ d/(U²∇)) and each one's ``<key>_error``; None
+        where unknown or undefined (the finite-depth pair in deep water and vice
+        versa).
+
+    Raises
+    ------
+    InputError
+        From :func:`squat_coefficients`, e.g. if a result lacks the K = 0 potential
+        or is for another h/d.
+    """
     from .bem.ellipsoid import ellipsoid_body
 
     keys = ("C_s", "C_theta", "deep_s", "deep_theta")
@@ -734,17 +1223,38 @@ def ellipsoid_cell_squat(a, b, c, *, h_over_d, fine, n_fine, coarse=None, n_coar
 
 # ------------------------------------------------------------------------- along a run
 def squat_series(coef: SquatCoefficients, speed, *, h=None):
-    """Sinkage, trim and dynamic UKC along a run (vectorised :func:`evaluate`).
+    """Sinkage, trim and dynamic under-keel clearance along a run (vectorised :func:`evaluate`).
 
-    speed : speeds [m/s] ≥ 0 (array), e.g. √(u² + v²) of a manoeuvre.
-    h     : water depth [m] per sample (array broadcast with ``speed``), default the
-            coefficients' own depth. The coefficients are those of coef.h_over_d; to
-            follow a varying depth, interpolate C_s, C_θ from a table
-            (shallowmass.squat_table) instead.
-    Returns a dict of arrays: Fh, sinkage_m (midship, down), trim_rad (bow down),
-    bow_sinkage_m, stern_sinkage_m, ukc_m and grounded (bool); where Fh ≥ 1 or the
-    clearance is ≤ 0 the lengths are NaN and ``grounded`` says which (Fh ≥ 1 counts as
-    grounded: no subcritical squat exists there).
+    C_s and C_θ are defined with h, s = C_s (∇/L²) U²/(g h β); at the coefficients'
+    own depth this equals sinkage_u2 U²/β, so both paths give the same numbers to
+    round-off (tests/test_squat.py). No warning is issued above :data:`FH_WARN`.
+
+    Parameters
+    ----------
+    coef : SquatCoefficients
+        Coefficients at a finite depth, from :func:`squat_coefficients`.
+    speed : array_like
+        Ship speeds U [m/s], finite and ≥ 0, e.g. √(u² + v²) of a manoeuvre.
+    h : array_like, optional
+        Water depth [m] per sample, finite and > the draft, broadcast with
+        ``speed``; default the coefficients' own depth. The coefficients stay those
+        of ``coef.h_over_d``; to follow a varying depth, interpolate C_s, C_θ from a
+        table (shallowmass.squat_table) instead.
+
+    Returns
+    -------
+    dict of ndarray
+        ``Fh`` [-], ``sinkage_m`` [m] (midship, down), ``trim_rad`` [rad] (bow
+        down), ``bow_sinkage_m``, ``stern_sinkage_m``, ``ukc_m`` [m] and
+        ``grounded`` (bool), each the shape of ``speed``. Where F_h ≥ 1 or the
+        clearance is ≤ 0 the lengths are NaN and ``grounded`` is True (F_h ≥ 1
+        counts as grounded: no subcritical squat exists there).
+
+    Raises
+    ------
+    InputError
+        If a speed is negative or not finite, or a depth is not finite or not
+        greater than the draft.
     """
     u = np.asarray(speed, dtype=float)
     if np.any(u < 0) or np.any(~np.isfinite(u)):
@@ -773,12 +1283,28 @@ def squat_series(coef: SquatCoefficients, speed, *, h=None):
 
 
 def casadi_function(coef: SquatCoefficients):
-    """casadi.Function ``squat`` (U [m/s], h [m]) → (sinkage [m], trim [rad], ukc [m]) of
-    the hull with coefficients ``coef`` (C_s, C_θ taken as depth-independent), for use
-    inside one CasADi step (no Python branches on symbols). ukc is the smallest
-    h − z − s(x) over the hull's keel points, as :func:`evaluate`; beyond F_h → 1 the
-    factor 1/√(1 − F_h²) is evaluated at min(F_h², 0.999) (callers stop at F_h ≥ 1, which
-    :func:`squat_series` reports as grounded)."""
+    """The squat of a hull as a CasADi Function of speed and depth.
+
+    For use inside one CasADi step (no Python branches on symbols). C_s, C_θ are
+    taken as depth-independent. ukc is the smallest h − z − s(x) over the hull's keel
+    points, as in :func:`evaluate`; since s is linear in x, that minimum is attained
+    at a vertex of the convex hull of the keel points (x, z), so the Function takes
+    the exact minimum over those few affine expressions. Beyond F_h → 1 the factor
+    1/√(1 − F_h²) is evaluated at min(F_h², 0.999): callers stop at F_h ≥ 1, which
+    :func:`squat_series` reports as grounded.
+
+    Parameters
+    ----------
+    coef : SquatCoefficients
+        Coefficients at a finite depth, from :func:`squat_coefficients`.
+
+    Returns
+    -------
+    casadi.Function
+        ``squat(U [m/s], h [m]) -> (sinkage [m], trim [rad], ukc [m])``, inputs
+        named ``U``, ``h`` and outputs ``sinkage`` (midship, down), ``trim`` (bow
+        down), ``ukc``.
+    """
     import casadi
 
     hs = coef.hydro
