@@ -127,7 +127,7 @@ def _tangent_basis(n):
 
 
 def vertex_values(vertices, faces, values, normals, centroids, areas, only=None):
-    """Values at the mesh vertices from values at the panel centroids.
+    """Interpolate values at the panel centroids to the mesh vertices.
 
     Per vertex, a linear least-squares fit a + g·ξ in its tangent plane (normal: the
     area-weighted mean of the panel normals) over the panels that share it (its dual
@@ -316,10 +316,11 @@ def ring_gradient(faces, values, normals, centroids, rows):
 class SurfaceFlow:
     """Steady double-body flow on the stored panels of a hull, per unit speed U = 1 m/s.
 
-    The result of :func:`surface_velocity`. Only the stored panels are held: the
-    images in the mesh's mirror planes follow by symmetry (|v| and p are even).
+    The result of :func:`surface_velocity`; its fields are its attributes. Only the
+    stored panels are held: the images in the mesh's mirror planes follow by
+    symmetry (|v| and p are even).
 
-    Attributes
+    Parameters
     ----------
     centroids : ndarray, shape (n, 3)
         Centroids of the flat panels [m] (solver frame: x forward, z down).
@@ -337,6 +338,9 @@ class SurfaceFlow:
         The mesh's mirror planes (``"y"``, ``"x"``).
     corners : ndarray, shape (n, 4, 3)
         The mesh's panel corners as stored (not flattened) [m].
+
+    Attributes
+    ----------
     speed : ndarray, shape (n,)
         |v|/U per panel [-] (property).
     """
@@ -371,7 +375,7 @@ def surface_velocity(mesh, potential, *, scheme="vertex") -> SurfaceFlow:
     mesh : shallowmass.mesh.Mesh
         The mesh the potential was solved on (any symmetry).
     potential : array_like, shape (n_panels,)
-        φ₁ per unit velocity at the stored panels [m], finite, e.g.
+        The surge potential φ₁ per unit velocity at the stored panels [m], finite, e.g.
         ``solve(mesh, limits=("zero",), return_potentials=True)["potential"]
         .sel(limit="zero", mode=1)``.
     scheme : {"vertex", "ring"}, optional
@@ -493,10 +497,10 @@ def pressure_loads(flow: SurfaceFlow, pressure="bernoulli"):
 class Hydrostatics:
     """Hydrostatics of a wetted hull mesh at its waterline z = 0.
 
-    The result of :func:`hydrostatics`; solver frame (x forward, z down, origin on
-    the waterline), moments about x = 0 unless stated.
+    The result of :func:`hydrostatics`; its fields are its attributes. Solver frame
+    (x forward, z down, origin on the waterline), moments about x = 0 unless stated.
 
-    Attributes
+    Parameters
     ----------
     volume : float
         Displaced volume ∇ [m³].
@@ -520,6 +524,9 @@ class Hydrostatics:
         Draft d [m] (the deepest corner).
     x_aft, x_fore : float
         Ends of the wetted hull [m].
+
+    Attributes
+    ----------
     length : float
         Wetted length L = x_fore − x_aft [m] (property).
     x_mid : float
@@ -626,10 +633,11 @@ def _hydrostatics(c, name, symmetry=()) -> Hydrostatics:
 class SquatCoefficients:
     """Speed-independent squat of one hull at one depth (low-speed double-body flow).
 
-    The result of :func:`squat_coefficients`; :func:`evaluate`, :func:`squat_series`
-    and :func:`casadi_function` turn it into squat at a speed.
+    The result of :func:`squat_coefficients`; its fields are its attributes.
+    :func:`evaluate`, :func:`squat_series` and :func:`casadi_function` turn it into
+    squat at a speed.
 
-    Attributes
+    Parameters
     ----------
     h_over_d : float
         Water depth over draft h/d [-], > 1 or inf (deep water).
@@ -658,6 +666,9 @@ class SquatCoefficients:
         Number of panels of the complete hull (images included) [-].
     seconds : dict
         Wall times [s] under ``"solve"`` and ``"squat"``.
+
+    Attributes
+    ----------
     C_bow, C_stern : float
         Bow and stern sinkage coefficients C_s ± C_θ/2 [-] (properties).
     """
@@ -790,12 +801,12 @@ def squat_coefficients(mesh, *, h_over_d, kg=None, pressure="bernoulli", solve_r
 class SquatResult:
     """Squat at one speed: sinkage, trim and dynamic under-keel clearance.
 
-    The result of :func:`evaluate` and :func:`squat`. Lengths [m], trim [rad]
-    (positive bow down), speed [m/s]. When ``grounded`` (the squat would take the keel
-    below the sea bottom) sinkage, trim and the dynamic clearances are NaN: no number
-    is given.
+    The result of :func:`evaluate` and :func:`squat`; its fields are its attributes.
+    Lengths [m], trim [rad] (positive bow down), speed [m/s]. When ``grounded`` (the
+    squat would take the keel below the sea bottom) sinkage, trim and the dynamic
+    clearances are NaN: no number is given.
 
-    Attributes
+    Parameters
     ----------
     sinkage_m : float
         Midship sinkage [m], positive down (NaN when grounded).
@@ -886,8 +897,9 @@ def evaluate(coef: SquatCoefficients, *, Fh=None, speed=None) -> SquatResult:
     """Squat at one speed from the low-speed coefficients and Tuck's factor 1/√(1 − F_h²).
 
     s(x) = (sinkage_u2 + (x − x_mid) trim_u2) U²/√(1 − F_h²). The grounding Froude
-    number solves F_h²/√(1 − F_h²) = a exactly (F_h⁴ + a² F_h² − a² = 0), a the
-    smallest clearance-to-sinkage ratio over the keel points.
+    number solves F_h²/√(1 − F_h²) = a exactly (F_h⁴ + a² F_h² − a² = 0), with
+    a = q/(g h) and q [m²/s²] the smallest ratio, over the keel points that sink, of
+    the static clearance h − z to the sinkage per U²/√(1 − F_h²).
 
     Parameters
     ----------
@@ -1013,7 +1025,7 @@ def squat(mesh, *, h_over_d, Fh=None, speed=None, kg=None, pressure="bernoulli",
 
 # ------------------------------------------------------------------------- references
 def tuck_coefficients(x, area, beam):
-    """Tuck's (1966) slender-body shallow-water squat coefficients (C_s, C_θ) of a hull.
+    """Slender-body shallow-water squat coefficients (C_s, C_θ) of a hull, after Tuck (1966).
 
     The independent reference for the BEM squat. Outer flow: the hull as sources
     −U S'(ξ)/h over the depth, u(x) = −U/(2πhβ) ⨍ S'(ξ)/(x − ξ) dξ (the principal
@@ -1116,7 +1128,7 @@ def icorels_bow_squat(volume, L, Fh):
 
 
 def barrass_max_squat(Cb, speed):
-    """Barrass's open-water maximum squat, C_b V_k²/100 with V_k the speed in knots.
+    """Open-water maximum squat after Barrass (2004), C_b V_k²/100 with V_k in knots.
 
     An empirical reference for open water (blockage below 0.1; h/T ≈ 1.1–1.5); the
     maximum is at the bow for C_b > 0.7 and at the stern for finer hulls.

@@ -14,8 +14,9 @@ is a numpydoc convention; the messages name the file, line, object and rule):
    ``args``; ``a, b : float`` documents two). No parameters: no entries. Properties and
    ``@x.setter`` methods are exempt. A class with its own ``__init__`` documents its
    parameters in the class docstring (or in ``__init__``'s); a dataclass or NamedTuple
-   lists every field under ``Parameters`` or ``Attributes`` (other names there must be
-   attributes, properties or methods of the class).
+   lists its fields (the generated ``__init__``'s parameters) under ``Parameters``, in
+   order, as ``numpydoc.validate`` asks. Names under ``Attributes`` (e.g. properties)
+   must be defined by the class (class body or ``self.<name> =``).
 4. A function whose own body (nested functions and classes excluded) has
    ``return <value>`` (not ``return None``) or ``yield`` has a ``Returns`` or
    ``Yields`` section. Classes and properties need none.
@@ -250,6 +251,16 @@ def _class_names(cls):
     return names
 
 
+def _self_attributes(cls):
+    """Names assigned as ``self.<name> = ...`` in the class's methods."""
+    out = set()
+    for node in ast.walk(cls):
+        if isinstance(node, ast.Attribute) and isinstance(node.ctx, ast.Store) and \
+                isinstance(node.value, ast.Name) and node.value.id == "self":
+            out.add(node.attr)
+    return out
+
+
 def check_class(cls, where=""):
     """Problems of one class node and of its public methods."""
     doc = ast.get_docstring(cls)
@@ -271,16 +282,16 @@ def check_class(cls, where=""):
             problems.append(f"no Parameters section for __init__ ({', '.join(expected)})")
         else:
             problems += _parameter_problems(entries or [], expected)
-    elif record:
+    elif record:  # the generated __init__ takes the fields
         fields = _fields(cls)
-        entries = sections.get("Parameters", []) + sections.get("Attributes", [])
-        documented = [n for line, _ in entries for n in _entry_names(line)]
-        missing = [f for f in fields if f not in documented]
-        unknown = [n for n in documented if n not in _class_names(cls)]
-        if missing:
-            problems.append(f"fields not in Parameters/Attributes: {', '.join(missing)}")
-        if unknown:
-            problems.append(f"Parameters/Attributes name {', '.join(unknown)}, not attributes of the class")
+        if fields and "Parameters" not in sections:
+            problems.append(f"no Parameters section for the fields ({', '.join(fields)})")
+        else:
+            problems += _parameter_problems(sections.get("Parameters", []), fields)
+    attributes = [n for line, _ in sections.get("Attributes", []) for n in _entry_names(line)]
+    unknown = [n for n in attributes if n not in _class_names(cls) and n not in _self_attributes(cls)]
+    if unknown:
+        problems.append(f"Attributes: {', '.join(unknown)} not defined by the class")
     for sec in ("Parameters", "Attributes"):
         problems += _unit_problems(sec, sections.get(sec, []), True)
     problems = [f"{where}: {p}" for p in problems]
@@ -421,12 +432,15 @@ def nothing(path):
 class Result:
     """A result.
 
-    Attributes
+    Parameters
     ----------
     sinkage : float
         Sinkage [m].
     trim : float
         Trim [rad].
+
+    Attributes
+    ----------
     total : float
         Sum [m] (property).
     """
@@ -459,6 +473,11 @@ class Green(abc.ABC):
     """A kernel.
 
     Parameters
+    ----------
+    depth : float
+        Water depth [m].
+
+    Attributes
     ----------
     depth : float
         Water depth [m].
@@ -505,9 +524,12 @@ def test_checker_accepts_a_complete_module():
     ('def f(a, b):\n    """F.\n\n    Parameters\n    ----------\n    b : int\n        B.\n'
      '    a : int\n        A.\n    """\n', "differs from the signature"),
     ('def f():\n    """F."""\n    yield 1\n', "returns a value but has no Returns (or Yields)"),
+    ('import dataclasses\n@dataclasses.dataclass\nclass R:\n    """R.\n\n    Parameters\n    ----------\n'
+     '    a : float\n        A [m].\n    """\n\n    a: float\n    b: float\n', "Parameters: missing b"),
     ('import dataclasses\n@dataclasses.dataclass\nclass R:\n    """R.\n\n    Attributes\n    ----------\n'
-     '    a : float\n        A [m].\n    """\n\n    a: float\n    b: float\n',
-     "fields not in Parameters/Attributes: b"),
+     '    a : float\n        A [m].\n    """\n\n    a: float\n', "no Parameters section for the fields (a)"),
+    ('class R:\n    """R.\n\n    Attributes\n    ----------\n    z : int\n        Z.\n    """\n\n    a = 1\n',
+     "Attributes: z not defined by the class"),
     ('class C:\n    """C."""\n\n    def m(self, x):\n        """M."""\n', "C.m (line 4): no Parameters section"),
     ('class C:\n    """C."""\n\n    def __init__(self, x):\n        pass\n', "no Parameters section for __init__"),
 ])
