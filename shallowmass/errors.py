@@ -21,6 +21,11 @@ class MissingDependencyError(ShallowmassError, ModuleNotFoundError):
     """An optional extra that this request needs is not installed (the message names it)."""
 
 
+class InternalError(ShallowmassError, RuntimeError):
+    """A self-check of the package's own numerics failed (a bug or a broken numerical
+    library, never the input): the message names the check."""
+
+
 class TableError(ShallowmassError):
     """A table file is damaged, foreign, of another version, or a query is outside it."""
 

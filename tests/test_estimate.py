@@ -156,7 +156,7 @@ def test_kvlcc2_like_estimate_vs_direct_bem():
     # method is within ~2 % of the BEM on the hull at h/d = 1.5 (measured +0.3 %, -2.0 %
     # on this 1280-panel mesh); allow 5 % for mesh/solver changes
     from shallowmass.estimate import compare_ship
-    from shallowmass.mesh.offsets import kvlcc2_like, offsets_mesh
+    from shallowmass.mesh import kvlcc2_like, offsets_mesh
 
     mesh = offsets_mesh(kvlcc2_like(), n_x=40, n_girth=16)
     rows = compare_ship(mesh, 320.0, 58.0, 20.8, 0.8098, [1.5])

@@ -159,7 +159,7 @@ def test_weld_closes_the_seams_of_full():
 
 def test_complete_mirrors_warped_panels_exactly():
     from shallowmass.mesh.geometry import complete
-    from shallowmass.mesh.offsets import kvlcc2_like, offsets_mesh
+    from shallowmass.mesh import kvlcc2_like, offsets_mesh
 
     half = offsets_mesh(kvlcc2_like(n_stations=21, n_heights=11), n_x=16, n_girth=6)  # warped quads
     full = complete(half)

@@ -295,7 +295,8 @@ def test_binary_stl_with_nan_is_refused(tmp_path):
 
 
 def test_read_mesh_dispatches_offsets_csv(tmp_path):
-    from shallowmass.mesh.offsets import kvlcc2_like, offsets_mesh, write_offsets_csv
+    from shallowmass.mesh.offsets import offsets_mesh, write_offsets_csv
+    from shallowmass.mesh.tanker import kvlcc2_like
 
     off = kvlcc2_like(n_stations=21, n_heights=11)
     p = tmp_path / "hull.csv"

@@ -8,13 +8,11 @@ from scipy import integrate
 from shallowmass.errors import InputError
 from shallowmass.mesh.checks import check_mesh
 from shallowmass.mesh.geometry import edge_use, enclosed_volume
+from shallowmass.mesh.tanker import kvlcc2_like, section_coefficient, tanker_form
 from shallowmass.mesh.offsets import (
     Offsets,
-    kvlcc2_like,
     offsets_mesh,
     read_offsets_csv,
-    section_coefficient,
-    tanker_form,
     write_offsets_csv,
 )
 

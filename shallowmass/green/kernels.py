@@ -33,6 +33,7 @@ import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 from scipy.special import k0e as _k0e, k1e as _k1e, zeta as _zeta
 
+from ..errors import InternalError
 from .. import _numbacache  # noqa: F401  (imported before the decorators: numba cache outside the package)
 
 #: switch radius between images and modal expansion, in units of h (chosen by
@@ -80,7 +81,8 @@ def _fit_pair(x_min):
         c1 = _fit_bessel(_k1e, degree, x_min)
         if max(_fit_error(c0, _k0e, x_min), _fit_error(c1, _k1e, x_min)) < 0.1 * TRUNCATION:
             return degree, c0, c1
-    raise RuntimeError("K0/K1 fit did not converge")  # pragma: no cover
+    raise InternalError(f"the Chebyshev fits of K0/K1 on [{x_min:g}, inf) did not reach "  # pragma: no cover
+                        f"{0.1 * TRUNCATION:g} with degree < 30 (scipy.special.k0e/k1e broken?)")
 
 
 #: fit for the first modal term (argument >= X_FIT) and for m >= 2 (>= 2 X_FIT)

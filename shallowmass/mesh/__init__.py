@@ -15,8 +15,9 @@ _WHERE = {
     "complete": "geometry", "enclosed_volume": "geometry", "mirror": "geometry",
     "weld": "geometry", "wetted_area": "geometry",
     "clip_to_wetted": "io", "read_mesh": "io", "write_mesh": "io",
-    "Offsets": "offsets", "kvlcc2_like": "offsets", "offsets_mesh": "offsets",
-    "read_offsets_csv": "offsets",
+    "Offsets": "offsets", "offsets_mesh": "offsets", "read_offsets_csv": "offsets",
+    "write_offsets_csv": "offsets",
+    "TankerForm": "tanker", "kvlcc2_like": "tanker", "tanker_form": "tanker",
 }
 
 __all__ = list(_WHERE)

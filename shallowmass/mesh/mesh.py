@@ -13,18 +13,80 @@ from functools import cached_property
 
 import numpy as np
 
+from ..errors import InputError, MeshError
+from .welding import canonical_faces, merge_close_vertices
+
 SYMMETRIES = ("y", "x")
+
+
+def _checked_arrays(vertices, faces, symmetry):
+    """(vertices (nv, 3) float, faces (nf, 4) int64, symmetry tuple) as fresh C arrays,
+    or MeshError naming what is wrong (shapes and types only: check_mesh does the rest)."""
+    # Copies: freezing below must not make the caller's own arrays read-only.
+    try:
+        v = np.array(vertices, dtype=float, copy=True, order="C")
+    except (TypeError, ValueError):
+        raise MeshError(f"vertices must be an (nv, 3) array of numbers [m], got "
+                        f"{type(vertices).__name__}") from None
+    try:
+        f_in = np.asarray(faces)
+        if f_in.dtype.kind == "f":  # accepted when every entry is a whole number
+            whole = np.isfinite(f_in) & (f_in == np.round(f_in))
+            if not np.all(whole):
+                raise MeshError(f"faces must hold integer vertex indices, got {float(f_in[~whole].flat[0])!r}")
+        f = np.array(f_in, dtype=np.int64, copy=True, order="C")
+    except (TypeError, ValueError, OverflowError) as exc:
+        if isinstance(exc, MeshError):
+            raise
+        raise MeshError(f"faces must be an (nf, 4) or (nf, 3) array of vertex indices, got "
+                        f"{type(faces).__name__}") from None
+    if v.ndim != 2 or v.shape[1] != 3:
+        raise MeshError(f"vertices must have shape (nv, 3), got {v.shape}")
+    if f.ndim != 2 or f.shape[1] not in (3, 4):
+        raise MeshError(f"faces must have shape (nf, 3) or (nf, 4), got {f.shape}")
+    if f.shape[1] == 3:
+        f = np.concatenate([f, f[:, 2:3]], axis=1)
+    try:
+        sym = tuple(symmetry)
+    except TypeError:
+        raise MeshError(f"symmetry must be a tuple of planes among {SYMMETRIES}, got "
+                        f"{symmetry!r}") from None
+    for s in sym:
+        if s not in SYMMETRIES:
+            raise MeshError(f"symmetry entries must be among {SYMMETRIES}, got {s!r}")
+    return v, f, sym
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
 class Mesh:
-    """Panel mesh.
+    """A frozen panel mesh of the wetted surface (keyword-only arguments).
 
-    vertices : (nv, 3) float array [m], solver frame, z downward.
-    faces    : (nf, 4) int array of vertex indices, counter-clockwise seen from the
-               fluid (so the right-hand normal points into the fluid).
-    symmetry : tuple of mirror planes, subset of ("y", "x"), completing the body.
-    name     : label carried into results.
+    Parameters
+    ----------
+    vertices : array_like
+        (nv, 3) vertex coordinates [m] in the solver frame (x forward, y starboard,
+        z down; the free surface is z = 0).
+    faces : array_like
+        (nf, 4) or (nf, 3) integer vertex indices, counter-clockwise seen from the
+        fluid (so the right-hand normal points into the fluid); a triangle is stored
+        with its last vertex repeated.
+    symmetry : tuple of str
+        Mirror planes, a subset of ("y", "x"), whose images complete the body; the
+        stored panels are then those with y >= 0 (and x >= 0).
+    name : str
+        Label carried into results.
+
+    Raises
+    ------
+    MeshError
+        When ``vertices`` or ``faces`` are not numeric arrays of these shapes, a face
+        index is not an integer, or ``symmetry`` names another plane.
+
+    Notes
+    -----
+    The arrays are copied and made read-only. The constructor checks shapes and types
+    only; :func:`shallowmass.mesh.check_mesh` checks that the surface is usable (finite,
+    closed, oriented, below the free surface, ...).
     """
 
     vertices: np.ndarray
@@ -33,19 +95,7 @@ class Mesh:
     name: str = "mesh"
 
     def __post_init__(self):
-        # Copies: freezing below must not make the caller's own arrays read-only.
-        v = np.array(self.vertices, dtype=float, copy=True, order="C")
-        f = np.array(self.faces, dtype=np.int64, copy=True, order="C")
-        if v.ndim != 2 or v.shape[1] != 3:
-            raise ValueError(f"vertices must have shape (nv, 3), got {v.shape}")
-        if f.ndim != 2 or f.shape[1] not in (3, 4):
-            raise ValueError(f"faces must have shape (nf, 3) or (nf, 4), got {f.shape}")
-        if f.shape[1] == 3:
-            f = np.concatenate([f, f[:, 2:3]], axis=1)
-        sym = tuple(self.symmetry)
-        for s in sym:
-            if s not in SYMMETRIES:
-                raise ValueError(f"symmetry entries must be among {SYMMETRIES}, got {s!r}")
+        v, f, sym = _checked_arrays(self.vertices, self.faces, self.symmetry)
         v.setflags(write=False)
         f.setflags(write=False)
         object.__setattr__(self, "vertices", v)
@@ -120,17 +170,26 @@ class Mesh:
         keeps its first corner and its 0-2 diagonal, so the image of a warped quad is the
         exact mirror of it (same centroid, area and enclosed volume, mirrored).
         """
+        if plane not in SYMMETRIES:
+            raise InputError(f"plane = {plane!r} is not valid; expected one of {SYMMETRIES}")
         k = {"y": 1, "x": 0}[plane]
         v = self.vertices.copy()
         v[:, k] *= -1.0
         return Mesh(vertices=v, faces=self.faces[:, [0, 3, 2, 1]], symmetry=(), name=self.name)
 
-    def full(self) -> "Mesh":
-        """The complete body: this mesh with all its symmetry images and the seam
-        vertices on the symmetry planes welded, symmetry = ()."""
-        from .geometry import complete  # geometry imports this module
+    def full(self, tol: float | None = None) -> "Mesh":
+        """The complete body, symmetry (): :func:`complete` of this mesh.
 
-        return complete(self)
+        Parameters
+        ----------
+        tol : float, optional
+            Weld distance [m] for the seams (default 1e-9 × the largest extent).
+
+        Returns
+        -------
+        Mesh
+        """
+        return complete(self, tol)
 
     # ---- integral properties (of the complete body) -------------------------------
     @cached_property
@@ -155,10 +214,79 @@ class Mesh:
 
 
 def concatenate(meshes, name="mesh") -> Mesh:
-    """Join meshes (no vertex merging) into one with symmetry = ()."""
+    """Join meshes into one, without merging vertices (:meth:`Mesh.welded` does that).
+
+    Parameters
+    ----------
+    meshes : iterable of Mesh
+        The parts; their own symmetry is ignored (the stored panels are joined).
+    name : str
+        Label of the result.
+
+    Returns
+    -------
+    Mesh
+        All panels, vertices renumbered, symmetry ().
+
+    Raises
+    ------
+    MeshError
+        When an entry is not a Mesh or there is none.
+    """
+    meshes = list(meshes)
+    if not meshes or not all(isinstance(m, Mesh) for m in meshes):
+        raise MeshError(f"meshes must be one or more shallowmass.mesh.Mesh, got "
+                        f"{[type(m).__name__ for m in meshes]}")
     verts, faces, off = [], [], 0
     for m in meshes:
         verts.append(m.vertices)
         faces.append(m.faces + off)
         off += len(m.vertices)
     return Mesh(vertices=np.concatenate(verts), faces=np.concatenate(faces), name=name)
+
+
+def weld(mesh: Mesh, tol: float | None = None) -> Mesh:
+    """The mesh with coincident vertices merged and collapsed corners removed.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    tol : float, optional
+        Merge distance [m] (default 1e-9 × the largest extent).
+
+    Returns
+    -------
+    Mesh
+        Same symmetry and name; panels left with fewer than 3 distinct corners are
+        dropped. E.g. ``weld(concatenate(parts))`` closes the seams between parts.
+    """
+    v = mesh.vertices
+    ext = float(np.max(np.ptp(v, axis=0))) if len(v) else 1.0
+    tol = 1e-9 * (ext or 1.0) if tol is None else float(tol)
+    v, f = merge_close_vertices(v, mesh.faces, tol)
+    f, _ = canonical_faces(f)
+    return Mesh(vertices=v, faces=f, symmetry=mesh.symmetry, name=mesh.name)
+
+
+def complete(mesh: Mesh, tol: float | None = None) -> Mesh:
+    """The complete body (symmetry ()) of a mesh stored with symmetry.
+
+    The images in every declared plane (exact mirror panels, :meth:`Mesh.mirrored`)
+    are joined to the stored panels and the seam vertices on the symmetry planes
+    welded (:func:`weld`).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    tol : float, optional
+        Weld distance [m] (default 1e-9 × the largest extent).
+
+    Returns
+    -------
+    Mesh
+        The complete body; a mesh without symmetry comes back welded.
+    """
+    parts = [Mesh(vertices=mesh.vertices, faces=mesh.faces, name=mesh.name)]
+    for s in mesh.symmetry:
+        parts = parts + [p.mirrored(s) for p in parts]
+    return weld(concatenate(parts, name=mesh.name), tol)

@@ -1,5 +1,5 @@
-"""Hull panel meshes from a table of offsets (the KVLCC2-like example form:
-:mod:`shallowmass.mesh.tanker`, re-exported here).
+"""Hull panel meshes from a table of offsets (the KVLCC2-like example form is in
+:mod:`shallowmass.mesh.tanker`, which builds an :class:`Offsets` table).
 
 Table of offsets (:class:`Offsets`)
 -----------------------------------
@@ -37,8 +37,10 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from ..errors import InputError, check_range
+from ..fileio import write_bytes_atomic
 from .geometry import enclosed_volume
 from .mesh import Mesh
+from .welding import canonical_faces, merge_close_vertices
 
 
 def _array(name, value, ndim):
@@ -254,8 +256,6 @@ def offsets_mesh(offsets: Offsets, *, n_x: int = 40, n_girth: int = 16, grading_
         tf = np.where((ax * sign < 0)[:, None], tf[:, ::-1], tf)
         faces.append(tf)
         nv += len(c)
-    from .geometry import canonical_faces, merge_close_vertices
-
     v, f = merge_close_vertices(np.concatenate(verts), np.concatenate(faces), 1e-9 * scale)
     f, _ = canonical_faces(f)  # panels collapsed at a flat bottom or a stem line are dropped
     mesh = Mesh(vertices=v, faces=f, symmetry=("y",), name=name or offsets.name)
@@ -322,18 +322,12 @@ def _is_float(s):
 
 def write_offsets_csv(offsets: Offsets, path) -> None:
     """Write ``offsets`` in the layout of :func:`read_offsets_csv` (full precision, atomically)."""
-    from .io import atomic_write
-
     out = [f"# offsets {offsets.name}: x [m] by rows, heights above keel [m] by columns, "
            f"half-breadths [m]; draft {offsets.draft!r} m"]
     out.append(",".join(["x"] + [repr(float(h)) for h in offsets.heights]))
     for xi, row in zip(offsets.x, offsets.half_breadths):
         out.append(",".join([repr(float(xi))] + [repr(float(v)) for v in row]))
-    atomic_write(path, ("\n".join(out) + "\n").encode())
+    write_bytes_atomic(path, ("\n".join(out) + "\n").encode())
 
 
-# The KVLCC2-like example hull lives in its own module; re-exported here.
-from .tanker import TankerForm, kvlcc2_like, section_coefficient, tanker_form  # noqa: E402,F401
-
-__all__ = ["Offsets", "offsets_mesh", "read_offsets_csv", "write_offsets_csv", "TankerForm", "kvlcc2_like",
-           "section_coefficient", "tanker_form"]
+__all__ = ["Offsets", "offsets_mesh", "read_offsets_csv", "write_offsets_csv"]
