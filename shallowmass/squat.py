@@ -782,6 +782,10 @@ def squat_coefficients(mesh, *, h_over_d, kg=None, pressure="bernoulli", solve_r
         c55 = c55 + hs.volume * (hs.kb - kg)
     k = np.array([[hs.waterplane_area, -hs.waterplane_moment], [-hs.waterplane_moment, c55]])
     if not np.linalg.det(k) > 0:
+        if kg is None:  # no kg: the waterplane alone is degenerate (e.g. no waterline panels)
+            raise InputError(f"the waterplane of mesh {mesh.name!r} has no positive pitch stiffness "
+                             f"(area {hs.waterplane_area:g} m², inertia {c55:g} m⁴); check that the mesh "
+                             "reaches the free surface z = 0")
         raise InputError(f"kg = {kg:g} m makes the longitudinal metacentric height negative (unstable in pitch)")
     zeta, theta = np.linalg.solve(k, np.array([fz, my]) / G)  # per U², at x = 0
     s_mid = zeta - hs.x_mid * theta
