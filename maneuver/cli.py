@@ -106,40 +106,39 @@ def depth_fields(h) -> dict:
 
 
 def _run(args):
-    from .scenarios import parse_depths, run_scenarios
+    from .depth import parse_h_over_d
 
     if args.cmd == "scenarios":
-        from .scenarios import DEFAULT_DEPTHS
+        from .scenarios import DEFAULT_DEPTHS, run_scenarios
 
-        depths = DEFAULT_DEPTHS if args.h_over_d is None else parse_depths(args.h_over_d)
+        depths = DEFAULT_DEPTHS if args.h_over_d is None else parse_h_over_d(args.h_over_d)
         rows = run_scenarios(args.out, ship=args.ship, depths=depths, rudder_deg=args.rudder, table=args.table,
                              extrapolate=args.extrapolate, progress=lambda m: print(m, file=sys.stderr, flush=True))
         print(f"wrote {len(rows)} rows and plots to {args.out}")
         return 0
-    from .maneuvers import turning, zigzag
+    from .maneuvers import _turning, _zigzag
     from .model import MMGModel
     from .simulate import Integrators
 
-    depths = parse_depths(args.h_over_d)
     model = MMGModel(args.ship, model=args.model, hull_correction=args.hull_correction, table=args.table,
                      extrapolate=args.extrapolate)
-    for h in depths:
-        model.check_h_over_d(h)
+    # every depth checked and converted to the model's d/h once, before the first run
+    depths = [(float(h), model.d_over_h(h)) for h in parse_h_over_d(args.h_over_d)]
     ig = Integrators(model)
     results, runs = [], []
-    for h in depths:
+    for h, s in depths:
         if args.cmd == "turning":
             # numpy arrays, not a Dataset: no xarray on the command line (start-up)
-            ds, met = turning(model, rudder_deg=args.rudder, h_over_d=h, integrators=ig, t_final=args.t_final,
-                              output="arrays")
+            ds, met = _turning(model, h, s, rudder_deg=args.rudder, integrators=ig, t_final=args.t_final,
+                               output="arrays")
             keys = TURN_KEYS
         else:
-            ds, met = zigzag(model, angle_deg=args.angle, heading_deg=args.heading, first=args.first,
-                             h_over_d=h, integrators=ig, t_final=args.t_final, output="arrays")
+            ds, met = _zigzag(model, h, s, angle_deg=args.angle, heading_deg=args.heading, first=args.first,
+                              integrators=ig, t_final=args.t_final, output="arrays")
             keys = ZZ_KEYS
-        results.append({**depth_fields(h), **model.factors(h), **{k: float(met[k]) for k in keys},
+        results.append({**depth_fields(h), **model._factors(s), **{k: float(met[k]) for k in keys},
                         **{k: _finite_or_none(met[k]) for k in SQUAT_KEYS},
-                        "squat_grounded": bool(met["squat_grounded"]), "extrapolated": model.is_extrapolated(h)})
+                        "squat_grounded": bool(met["squat_grounded"]), "extrapolated": model._is_extrapolated(h)})
         runs.append((h, ds))
     info = model.describe()
     if args.plot:

@@ -14,8 +14,11 @@ the BEM or the Green functions):
   user trusts); read at h/d itself (no C_b shift: the hull is already the real one) at
   the ship's L/B, B/d.
 
-Symbolically the depth parameter is s = d/h ∈ [0, 1) (0 = deep water). The factors are
-``if_else(s > 0, k_table(h_e/d), 1)``: deep water is exactly k = 1, whatever the table.
+Symbolically the depth coordinate is s = d/h ∈ [0, 1) (0 = deep water), from the model's
+parameter vector to the table interpolant (maneuver.depth): the C_b shift is applied in s,
+s_e = d/h_e = s/(1 − shift·s) (:func:`shallowmass.estimate.effective_d_over_h`), and the
+table's CasADi interpolant takes s_e itself (``KTable.casadi_function(..., of="d_over_h")``).
+The factors are ``if_else(s > 0, k_table(s_e), 1)``: deep water is exactly k = 1.
 """
 from __future__ import annotations
 
@@ -142,18 +145,17 @@ def _factor_function(ship, ktab, kind, extrapolate):
     import casadi
 
     LB, Bd = ship.L / ship.B, ship.B / ship.d
-    shift = 0.0
-    if kind == "estimate":
-        from shallowmass.estimate import cb_shift
-
-        shift = float(cb_shift(ship.C_b))  # paper eq. (3.9)
-    fk = ktab.casadi_function(LIMIT, MODES, LB, Bd, extrapolate=extrapolate)
-    h_min = max(float(ktab.h_range(LIMIT, m)[0]) for m in MODES)
     s = casadi.SX.sym("d_over_h")
-    # h_e/d written in s; at s = 0 the branch is unused (if_else picks 1 exactly)
-    s_safe = casadi.fmax(s, 1e-300)
-    h_e = 1.0 / s_safe - shift
-    k = casadi.if_else(s > 0, fk(h_e), casadi.DM.ones(3))
+    shift, s_e = 0.0, s
+    if kind == "estimate":
+        from shallowmass.estimate import cb_shift, effective_d_over_h
+
+        shift = float(cb_shift(ship.C_b))
+        s_e = effective_d_over_h(s, ship.C_b)  # paper eq. (3.9), in d/h: 0 stays 0
+    fk = ktab.casadi_function(LIMIT, MODES, LB, Bd, extrapolate=extrapolate, of="d_over_h")
+    h_min = max(float(ktab.h_range(LIMIT, m)[0]) for m in MODES)
+    # deep water is exactly k = 1, whatever the table's deep end
+    k = casadi.if_else(s > 0, fk(s_e), casadi.DM.ones(3))
     f = casadi.Function("k_of_d_over_h", [s], [k], ["d_over_h"], ["k"])
     src = InertiaSource(kind=kind, shift=shift, h_min=h_min, L_over_B=LB, B_over_d=Bd,
                         table_source=str(getattr(ktab, "source", "table")))
@@ -161,12 +163,29 @@ def _factor_function(ship, ktab, kind, extrapolate):
 
 
 def h_over_d_min(src: InertiaSource) -> float:
-    """Smallest h/d [-] the table answers for this source: its first node plus the C_b shift."""
+    """Smallest h/d [-] the table answers for this source: its first node h_min plus the
+    C_b shift (the h/d whose effective depth h_e/d = h/d - shift is h_min; 0 for a hull
+    table)."""
     return src.h_min + src.shift
 
 
-def check_depth(src: InertiaSource | None, h_over_d: float, *, extrapolate: bool) -> None:
-    """InputError when the table has no value at this depth (h_e/d below its first node)."""
+def check_h_over_d(src: InertiaSource | None, h_over_d: float, *, extrapolate: bool) -> None:
+    """Check a depth ratio against the table of ``src``.
+
+    Parameters
+    ----------
+    src : InertiaSource or None
+        The model's source (None: deep-water inertia, nothing to check).
+    h_over_d : float
+        h/d [-], already checked to be > 1 or inf (:func:`maneuver.depth.check_h_over_d`).
+    extrapolate : bool
+        True: no check (the table is continued linearly below its first node).
+
+    Raises
+    ------
+    InputError
+        The effective depth lies below the table's first node (valid range in the message).
+    """
     if src is None or math.isinf(h_over_d) or extrapolate:
         return
     lim = h_over_d_min(src)
@@ -177,3 +196,12 @@ def check_depth(src: InertiaSource | None, h_over_d: float, *, extrapolate: bool
         raise InputError(f"h_over_d = {h_over_d!r}: {what} is below the table's first node "
                          f"{src.h_min:g}, where the chart has no value; valid h_over_d >= "
                          f"{lim!r}, or pass extrapolate=True")
+
+
+def check_depth(src, h_over_d, *, extrapolate):
+    """Deprecated name of :func:`check_h_over_d` (it checks a ratio, not a depth in metres)."""
+    import warnings
+
+    warnings.warn("maneuver.inertia.check_depth is deprecated; use check_h_over_d (same arguments)",
+                  DeprecationWarning, stacklevel=2)
+    return check_h_over_d(src, h_over_d, extrapolate=extrapolate)

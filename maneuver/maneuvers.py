@@ -26,7 +26,7 @@ from shallowmass.errors import InputError, check_range
 
 from . import model as M
 from . import squat as _squat
-from .simulate import ConstantCommand, Integrators, simulate
+from .simulate import ConstantCommand, Integrators, _simulate
 
 
 def _hermite_root(t, y, dy, target):
@@ -108,23 +108,66 @@ def turning_metrics(ds) -> dict:
 
 def turning(model: M.MMGModel, *, rudder_deg=35.0, h_over_d=math.inf, t_final=None, speed=None,
             dt=None, rtol=1e-9, atol=1e-9, integrators=None, output="dataset"):
-    """Turning circle with rudder_deg [deg] (> 0 starboard, < 0 port). Returns (Dataset, metrics)
-    (``output="arrays"``: a maneuver.trajectory.Trajectory instead of the Dataset)."""
+    """Turning circle: rudder to ``rudder_deg`` at t = 0, propeller revolutions held.
+
+    Parameters
+    ----------
+    model : MMGModel
+        The model (ship, correction set, table).
+    rudder_deg : float
+        Rudder angle [deg], > 0 starboard, < 0 port, 0 < |rudder_deg| ≤ the rudder limit.
+    h_over_d : float
+        Water depth over draught h/d [-], > 1; ``math.inf`` (default) = deep water.
+    t_final : float, optional
+        Simulated time [s] (default 60 L/U: steady turning by then).
+    speed : float, optional
+        Approach speed [m/s] (default the ship's; propeller at surge equilibrium).
+    dt : float, optional
+        Output interval [s] (default L/U/50).
+    rtol, atol : float
+        CVODES tolerances (ignored when ``integrators`` is given).
+    integrators : maneuver.simulate.Integrators, optional
+        Prebuilt integrators of ``model`` (default: built once, kept on the model).
+    output : {"dataset", "arrays"}
+        Trajectory as an xarray.Dataset or a :class:`maneuver.trajectory.Trajectory`.
+
+    Returns
+    -------
+    (Dataset or Trajectory, dict)
+        The run (:func:`maneuver.simulate.simulate`) and its metrics: advance,
+        transfer, tactical_diameter, steady_turning_diameter [m] and the same divided by
+        L (``*_L`` [-]), speed_loss = 1 − U_steady/U_0 [-], steady (bool), time_90deg,
+        time_180deg [s], and the squat along the run (module docstring; NaN or inf in
+        deep water).
+
+    Raises
+    ------
+    InputError
+        Bad rudder angle, h/d the model does not answer (:meth:`MMGModel.check_h_over_d`),
+        bad t_final/speed/dt, or a run too short to turn 180 deg.
+    """
+    s = model.d_over_h(h_over_d)  # the one check and conversion of this entry point
+    return _turning(model, float(h_over_d), s, rudder_deg=rudder_deg, t_final=t_final, speed=speed, dt=dt,
+                    rtol=rtol, atol=atol, integrators=integrators, output=output)
+
+
+def _turning(model, h_over_d, d_over_h, *, rudder_deg=35.0, t_final=None, speed=None, dt=None, rtol=1e-9,
+             atol=1e-9, integrators=None, output="dataset"):
+    """:func:`turning` at a checked depth: h/d [-] for labels and squat, d/h [-] for the model."""
     lim = math.degrees(model.ship.rudder_limit)
     rudder_deg = check_range("rudder_deg", rudder_deg, -lim, lim)
     if rudder_deg == 0:
         raise InputError("rudder_deg = 0 does not turn; expected a non-zero angle in [-%g, %g]" % (lim, lim))
-    model.check_h_over_d(h_over_d)
     x0 = model.initial_state(speed)
     if t_final is None:
         t_final = 60.0 * model.ship.L / x0[M.U]  # ~60 ship lengths of travel: steady by then
     ctl = ConstantCommand(math.radians(rudder_deg), x0[M.NPROP])
-    ds = simulate(model, t_final=t_final, h_over_d=h_over_d, x0=x0, controller=ctl, dt=dt,
-                  rtol=rtol, atol=atol, integrators=integrators, label=f"turning {rudder_deg:g} deg",
-                  output=output)
+    ds = _simulate(model, h_over_d, d_over_h, t_final=t_final, x0=x0, controller=ctl, dt=dt, rtol=rtol,
+                   atol=atol, event_tol=1e-7, integrators=integrators, label=f"turning {rudder_deg:g} deg",
+                   output=output)
     ds.attrs.update({"manoeuvre": "turning", "rudder_deg": rudder_deg})
     met = turning_metrics(ds)
-    met.update(_squat.run_summary(model.ship, ds["speed"].values, h_over_d))
+    met.update(_squat._run_summary(model.ship, ds["speed"].values, h_over_d))
     return ds, met
 
 
@@ -174,26 +217,65 @@ def zigzag_metrics(ds, switch_times, b_rad, first) -> dict:
 
 def zigzag(model: M.MMGModel, *, angle_deg=10.0, heading_deg=None, h_over_d=math.inf, first="starboard",
            t_final=None, speed=None, dt=None, rtol=1e-9, atol=1e-9, integrators=None, output="dataset"):
-    """Zig-zag angle_deg/heading_deg (default heading = angle). Returns (Dataset, metrics)
-    (``output="arrays"``: a maneuver.trajectory.Trajectory instead of the Dataset)."""
+    """Zig-zag a/b test (IMO MSC.137(76)): rudder ±``angle_deg``, reversed when the heading
+    change reaches ±``heading_deg``.
+
+    Parameters
+    ----------
+    model : MMGModel
+        The model.
+    angle_deg : float
+        Rudder angle a [deg], 0 < a ≤ the rudder limit.
+    heading_deg : float, optional
+        Heading change b [deg] that reverses the rudder, 0 < b ≤ 90 (default = a).
+    h_over_d : float
+        Water depth over draught h/d [-], > 1; ``math.inf`` (default) = deep water.
+    first : {"starboard", "port"}
+        Side of the first rudder execute.
+    t_final : float, optional
+        Simulated time [s] (default 40 L/U).
+    speed, dt, rtol, atol, integrators, output
+        As :func:`turning`.
+
+    Returns
+    -------
+    (Dataset or Trajectory, dict)
+        The run (attrs also: switch_times [s]) and its metrics: first/second
+        overshoot angles ``*_overshoot_deg`` [deg], ``*_overshoot_time``,
+        ``*_execute_time`` [s], and the squat along the run.
+
+    Raises
+    ------
+    InputError
+        Bad angles or ``first``, an h/d the model does not answer, or a run too short for
+        two overshoots (e.g. a course-unstable model that never checks its swing).
+    """
+    s = model.d_over_h(h_over_d)  # the one check and conversion of this entry point
+    return _zigzag(model, float(h_over_d), s, angle_deg=angle_deg, heading_deg=heading_deg, first=first,
+                   t_final=t_final, speed=speed, dt=dt, rtol=rtol, atol=atol, integrators=integrators,
+                   output=output)
+
+
+def _zigzag(model, h_over_d, d_over_h, *, angle_deg=10.0, heading_deg=None, first="starboard", t_final=None,
+            speed=None, dt=None, rtol=1e-9, atol=1e-9, integrators=None, output="dataset"):
+    """:func:`zigzag` at a checked depth: h/d [-] for labels and squat, d/h [-] for the model."""
     lim = math.degrees(model.ship.rudder_limit)
     angle_deg = check_range("angle_deg", angle_deg, 0.0, lim, lo_open=True)
     heading_deg = angle_deg if heading_deg is None else check_range("heading_deg", heading_deg, 0.0, 90.0, lo_open=True)
     if first not in ("starboard", "port"):
         raise InputError(f"first = {first!r}: expected 'starboard' or 'port'")
     sgn = 1.0 if first == "starboard" else -1.0
-    model.check_h_over_d(h_over_d)
     x0 = model.initial_state(speed)
     if t_final is None:
         t_final = 40.0 * model.ship.L / x0[M.U]
     ctl = ZigZag(math.radians(angle_deg), math.radians(heading_deg), x0[M.NPROP], first=sgn)
-    ds = simulate(model, t_final=t_final, h_over_d=h_over_d, x0=x0, controller=ctl, dt=dt,
-                  rtol=rtol, atol=atol, integrators=integrators,
-                  label=f"zigzag {angle_deg:g}/{heading_deg:g} {first}", output=output)
+    ds = _simulate(model, h_over_d, d_over_h, t_final=t_final, x0=x0, controller=ctl, dt=dt, rtol=rtol,
+                   atol=atol, event_tol=1e-7, integrators=integrators,
+                   label=f"zigzag {angle_deg:g}/{heading_deg:g} {first}", output=output)
     ds.attrs.update({"manoeuvre": "zigzag", "angle_deg": angle_deg, "heading_deg": heading_deg,
                      "first": first, "switch_times": np.asarray(ctl.switch_times)})
     met = zigzag_metrics(ds, ctl.switch_times, math.radians(heading_deg), sgn)
-    met.update(_squat.run_summary(model.ship, ds["speed"].values, h_over_d))
+    met.update(_squat._run_summary(model.ship, ds["speed"].values, h_over_d))
     return ds, met
 
 

@@ -42,6 +42,7 @@ import numpy as np
 
 from shallowmass.errors import InputError, check_range
 
+from . import depth as _depth
 from . import fncache as _fncache
 from . import inertia as _inertia
 from . import shallow as _shallow
@@ -222,8 +223,7 @@ class MMGModel:
         self.label = MODEL_LABELS[model]
         self.shallow_hull_correction = False if hull == _shallow.NONE else hull  # legacy attribute
         self.coefficients, self.dynamics_c = self._build_split()
-        self.dynamics = self._build_dynamics()
-        self.step = self._build_step()
+        self._dynamics = self._step = None  # built on first use (the integrators need neither)
 
     def _table_data(self, ship, table):
         """(factor Function, InertiaSource or None, squat fields or None) of this model."""
@@ -239,6 +239,20 @@ class MMGModel:
         s = ca.SX.sym("d_over_h")
         kfun = ca.Function("k_of_d_over_h", [s], [ca.DM.ones(3) + 0 * s], ["d_over_h"], ["k"])
         return kfun, None, squat
+
+    @property
+    def dynamics(self) -> ca.Function:
+        """casadi.Function "mmg"(x, u, p) -> xdot: the right-hand side (module docstring)."""
+        if self._dynamics is None:
+            self._dynamics = self._build_dynamics()
+        return self._dynamics
+
+    @property
+    def step(self) -> ca.Function:
+        """casadi.Function "step"(x, u, p, dt) -> x_next: one classical RK4 step of dt [s]."""
+        if self._step is None:
+            self._step = self._build_step()
+        return self._step
 
     @property
     def factor_function(self) -> ca.Function:
@@ -370,14 +384,37 @@ class MMGModel:
 
     # ---------------------------------------------------------------- numeric helpers
     def check_h_over_d(self, h_over_d) -> float:
-        """Validate h/d [-] (> 1, or inf) against the table range and the correction set's
-        validity range (both waived with ``extrapolate=True``); returns float(h_over_d)."""
-        h = check_range("h_over_d", h_over_d, 1.0, None, lo_open=True, allow_inf=True)
+        """Check a depth ratio for this model.
+
+        Parameters
+        ----------
+        h_over_d : float
+            Water depth over draught h/d [-], > 1; ``math.inf`` = deep water.
+
+        Returns
+        -------
+        float
+            ``float(h_over_d)``.
+
+        Raises
+        ------
+        InputError
+            h/d ≤ 1 or NaN; or below the table's first node (with the C_b shift for the
+            shipped chart) or below the correction set's validity range, unless the model
+            was built with ``extrapolate=True``.
+        """
+        h = _depth.check_h_over_d(h_over_d)
         if self.inertia == "corrected":
-            _inertia.check_depth(self.inertia_source, h, extrapolate=self.extrapolate)
+            _inertia.check_h_over_d(self.inertia_source, h, extrapolate=self.extrapolate)
         if self.hull_correction != _shallow.NONE:
-            _shallow.check_depth(self.hull_correction, h, extrapolate=self.extrapolate)
+            _shallow.check_limit(self.hull_correction, h, extrapolate=self.extrapolate)
         return h
+
+    def d_over_h(self, h_over_d) -> float:
+        """The model's depth coordinate s = d/h [-] (0.0 = deep water) of h/d [-], checked
+        once as :meth:`check_h_over_d` (which lists the errors raised)."""
+        h = self.check_h_over_d(h_over_d)
+        return 0.0 if math.isinf(h) else 1.0 / h
 
     @property
     def h_over_d_min(self) -> float:
@@ -390,20 +427,49 @@ class MMGModel:
             lim = max(lim, _shallow.h_over_d_min(self.hull_correction))
         return lim
 
+    @property
+    def table_h_over_d_min(self) -> float:
+        """Smallest h/d [-] the k table answers at all: its first node, plus the C_b shift for
+        the shipped chart (1.0 for deep-water inertia). Below it even ``extrapolate=True``
+        continues the table linearly; the environments treat it as a hard limit."""
+        return 1.0 if self.inertia_source is None else _inertia.h_over_d_min(self.inertia_source)
+
     def is_extrapolated(self, h_over_d) -> bool:
-        """True where h/d [-] lies below :attr:`h_over_d_min` (answered only with extrapolate)."""
-        h = check_range("h_over_d", h_over_d, 1.0, None, lo_open=True, allow_inf=True)
+        """True where h/d [-] lies below :attr:`h_over_d_min` (answered only with extrapolate).
+
+        Raises
+        ------
+        InputError
+            h/d ≤ 1 or NaN.
+        """
+        return self._is_extrapolated(_depth.check_h_over_d(h_over_d))
+
+    def _is_extrapolated(self, h: float) -> bool:
         return (not math.isinf(h)) and h < self.h_over_d_min
 
     def parameters(self, h_over_d=math.inf) -> np.ndarray:
-        """Parameter vector p = [d/h] for water depth h/d [-] (inf = deep water)."""
-        h = self.check_h_over_d(h_over_d)
-        return np.array([0.0 if math.isinf(h) else 1.0 / h])
+        """Parameter vector p = [d/h] [-] of the dynamics for h/d [-] (inf = deep water).
+
+        Raises
+        ------
+        InputError
+            As :meth:`check_h_over_d`.
+        """
+        return np.array([self.d_over_h(h_over_d)])
 
     def factors(self, h_over_d=math.inf) -> dict:
-        """The k11, k22, k66 multiplying m_x, m_y, J_z at h/d [-] (1.0 each for inertia="deep")."""
-        p = self.parameters(h_over_d)
-        k = np.asarray(self._kfun(p[0])).ravel()
+        """The factors k11, k22, k66 [-] multiplying m_x, m_y, J_z at h/d [-] (1.0 each with
+        deep-water inertia), as a dict of floats.
+
+        Raises
+        ------
+        InputError
+            As :meth:`check_h_over_d`.
+        """
+        return self._factors(self.d_over_h(h_over_d))
+
+    def _factors(self, d_over_h: float) -> dict:
+        k = np.asarray(self._kfun(d_over_h)).ravel()
         return {"k11": float(k[0]), "k22": float(k[1]), "k66": float(k[2])}
 
     def surge_equilibrium_n(self, speed: float) -> float:

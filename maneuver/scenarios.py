@@ -31,13 +31,16 @@ import math
 import pathlib
 import warnings
 
+import numpy as np
+
 from shallowmass.errors import InputError
 from shallowmass.fileio import write_bytes_atomic as atomic_write_bytes
 from shallowmass.plotting import pyplot, save_figure_atomic
 
 from . import shallow as _shallow
 from . import squat as _squat
-from .maneuvers import turning, zigzag
+from .depth import parse_h_over_d as parse_depths  # noqa: F401 (the former home)
+from .maneuvers import _turning, _zigzag
 from .model import MMGModel
 from .simulate import Integrators
 
@@ -67,27 +70,29 @@ def run_scenarios(out_dir, *, ship="kvlcc2", depths=DEFAULT_DEPTHS, rudder_deg=3
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     configs = configurations(sets)
-    models = {}
+    models, coords = {}, {}
     for mod, hc in configs:
         m = MMGModel(ship, model=mod, hull_correction=None if hc == "none" else hc, table=table,
                      extrapolate=extrapolate)
-        for h in depths:  # validate every depth before the (long) run
-            m.check_h_over_d(h)
+        # every depth checked (and converted to d/h) once, before the (long) run
+        coords[(mod, hc)] = [(float(h), m.d_over_h(h)) for h in depths]
         models[(mod, hc)] = m
     rows, paths, headings, ukc = [], {}, {}, {}
     for i, ((mod, hc), model) in enumerate(models.items()):
         if progress is not None:
             progress(f"[{i + 1}/{len(models)}] {mod} ({hc})")
         ig = Integrators(model)
-        for h in depths:
-            base = {"h_over_d": h, "model": mod, "hull_correction": hc, **model.factors(h),
-                    "extrapolated": model.is_extrapolated(h)}
+        for h, s in coords[(mod, hc)]:
+            base = {"h_over_d": h, "model": mod, "hull_correction": hc, **model._factors(s),
+                    "extrapolated": model._is_extrapolated(h)}
             try:
-                ds, met = turning(model, rudder_deg=rudder_deg, h_over_d=h, integrators=ig)
+                ds, met = _turning(model, h, s, rudder_deg=rudder_deg, integrators=ig)
                 paths[(mod, hc, h)] = (ds["y0_L"].values, ds["x0_L"].values)
                 if not math.isinf(h):
+                    speed = ds["speed"].values
                     ukc[(mod, hc, h)] = (ds["time"].values,
-                                         _squat.squat(model.ship, ds["speed"].values, h)["ukc_m"] / model.ship.d)
+                                         _squat._squat(model.ship, speed, np.full(speed.shape, h))["ukc_m"]
+                                         / model.ship.d)
                 rows.append({"manoeuvre": f"turning {rudder_deg:g}", **base,
                              **{key: met[key] for key in TURNING_KEYS}, "note": ""})
             except InputError as exc:
@@ -95,7 +100,7 @@ def run_scenarios(out_dir, *, ship="kvlcc2", depths=DEFAULT_DEPTHS, rudder_deg=3
                              **{key: math.nan for key in TURNING_KEYS}, "note": str(exc)})
             for a in zigzag_angles:
                 try:
-                    dz, mz = zigzag(model, angle_deg=a, h_over_d=h, integrators=ig)
+                    dz, mz = _zigzag(model, h, s, angle_deg=a, integrators=ig)
                     rows.append({"manoeuvre": f"zigzag {a:g}/{a:g}", **base,
                                  **{key: mz[key] for key in ZIGZAG_KEYS}, "note": ""})
                     if a == zigzag_angles[0]:
@@ -170,8 +175,6 @@ def _decorate(ax, depths):
 
 
 def _plots(out, rows, paths, headings, depths, rudder_deg, zigzag_angles, configs):
-    import numpy as np
-
     plt = pyplot()
     depths = sorted(depths, key=lambda h: 0.0 if math.isinf(h) else 1.0 / h)
     xs = _depth_axis(depths)
@@ -272,20 +275,3 @@ def _ukc_plot(out, rows, ukc, depths, rudder_deg, configs):
     fig.tight_layout()
     save_figure_atomic(fig, out / "ukc.png")
     plt.close(fig)
-
-
-def parse_depths(values) -> list[float]:
-    """'inf', '3', '1.5,1.2' ... -> floats (InputError on anything else)."""
-    out = []
-    for v in values:
-        for part in str(v).split(","):
-            part = part.strip()
-            if not part:
-                continue
-            try:
-                out.append(float(part))
-            except ValueError:
-                raise InputError(f"h_over_d = {part!r} is not a number (use 'inf' for deep water)") from None
-    if not out:
-        raise InputError("h_over_d: no depth given")
-    return out

@@ -42,7 +42,8 @@ class Integrators:
         f = model.dynamics_c(x, uc, p)
         self._coef_cache = {}
         self._opts = {"abstol": self.atol, "reltol": self.rtol, "max_num_steps": 200000}
-        self._adv = ca.integrator("mmg_advance", "cvodes", {"x": x, "p": q, "ode": T * f}, 0.0, 1.0, self._opts)
+        self._adv_dae = {"x": x, "p": q, "ode": T * f}
+        self._adv = None  # built on the first advance() (runs with constant command need only grid())
         self._dae_plain = {"x": x, "p": ca.vertcat(uc, p), "ode": f}
         self._dae_plain_syms = (x, q)
         self._grid_cache = {}
@@ -59,6 +60,8 @@ class Integrators:
         if T <= 0:
             return np.asarray(x, dtype=float).copy()
         q = np.concatenate([np.ravel(u), self._coefficients(p), [T]])
+        if self._adv is None:
+            self._adv = ca.integrator("mmg_advance", "cvodes", self._adv_dae, 0.0, 1.0, self._opts)
         return self._adv(x0=x, p=q)["xf"].full().ravel()  # .full(): 5x faster than np.asarray(DM)
 
     def grid(self, x, u, p, times):
@@ -104,18 +107,64 @@ class ConstantCommand:
 
 def simulate(model: M.MMGModel, *, t_final, h_over_d=math.inf, x0=None, controller=None,
              dt=None, rtol=1e-9, atol=1e-9, event_tol=1e-7, integrators=None, label="", output="dataset"):
-    """Simulate from x0 (default straight run at the approach speed) for t_final [s].
+    """Simulate the model from x0 for t_final seconds at constant water depth.
 
-    controller: object with command(t, x) -> [delta_cmd, n_cmd], event(x) -> float | None
-    (a piece ends where it changes sign) and on_event(t, x); default: rudder amidships,
-    propeller at x0's revolutions. dt: output interval [s] (default L/U/50).
-    output: "dataset" (xarray.Dataset, default) or "arrays" (a maneuver.trajectory.Trajectory:
-    the same variables as numpy arrays, no xarray import; the command line's start-up).
+    Parameters
+    ----------
+    model : MMGModel
+        The model (its ship, correction set, table).
+    t_final : float
+        Simulated time [s], > 0.
+    h_over_d : float
+        Water depth over draught h/d [-], > 1; ``math.inf`` (default) = deep water.
+    x0 : array_like, optional
+        Initial state (8 entries, :data:`maneuver.model.STATE_NAMES`, SI units and
+        radians); default the straight run at the approach speed.
+    controller : object, optional
+        ``command(t, x) -> [delta_cmd [rad], n_cmd [1/s]]``, ``event(x) -> float | None``
+        (a piece of constant command ends where it changes sign; its time is located to
+        ``event_tol``) and ``on_event(t, x)``; default: rudder amidships, propeller at
+        x0's revolutions (:class:`ConstantCommand`).
+    dt : float, optional
+        Output interval [s] (default L/U/50), in (0, t_final].
+    rtol, atol : float
+        CVODES relative and absolute tolerances (ignored when ``integrators`` is given).
+    event_tol : float
+        Tolerance [s] of the located event times.
+    integrators : Integrators, optional
+        Prebuilt integrators of this model (default: built once and kept on the model).
+    label : str
+        Stored in the attributes.
+    output : {"dataset", "arrays"}
+        "dataset": an xarray.Dataset; "arrays": a :class:`maneuver.trajectory.Trajectory`
+        with the same variables as numpy arrays (no xarray import; the command line).
+
+    Returns
+    -------
+    xarray.Dataset or Trajectory
+        Coordinate ``time`` [s]; u, v_m, r, x0, y0, psi, delta, n_prop (units in attrs),
+        delta_cmd, n_cmd, speed [m/s], beta [rad], x0_L, y0_L [-]; settings in ``attrs``
+        (h_over_d, k11, k22, k66, model, extrapolated, ...).
+
+    Raises
+    ------
+    InputError
+        Bad t_final, dt, output, state, command, or an h/d the model does not answer
+        (:meth:`MMGModel.check_h_over_d`).
     """
+    s = model.d_over_h(h_over_d)  # the one check and conversion of this entry point
+    return _simulate(model, float(h_over_d), s, t_final=t_final, x0=x0, controller=controller, dt=dt,
+                     rtol=rtol, atol=atol, event_tol=event_tol, integrators=integrators, label=label,
+                     output=output)
+
+
+def _simulate(model, h_over_d, d_over_h, *, t_final, x0, controller, dt, rtol, atol, event_tol, integrators,
+              label, output):
+    """:func:`simulate` at a checked depth: h/d [-] for the labels, d/h [-] for the numbers."""
     if output not in ("dataset", "arrays"):
         raise InputError(f"output = {output!r} is not valid; expected 'dataset' or 'arrays'")
     t_final = check_range("t_final", t_final, 0.0, None, lo_open=True)
-    p = model.parameters(h_over_d)
+    p = np.array([d_over_h])
     x = model.initial_state() if x0 is None else model.check_state(x0)
     if controller is None:
         controller = ConstantCommand(0.0, x[M.NPROP])
@@ -132,7 +181,7 @@ def simulate(model: M.MMGModel, *, t_final, h_over_d=math.inf, x0=None, controll
         Ucmd = np.tile(u[:, None], (1, times.size))
     else:
         X, Ucmd = _run_with_events(model, ig, controller, x, p, times, event_tol)
-    run = _trajectory(model, times, X, Ucmd, h_over_d, ig, label)
+    run = _trajectory(model, times, X, Ucmd, h_over_d, d_over_h, ig, label)
     return run if output == "arrays" else run.to_dataset()
 
 
@@ -211,7 +260,7 @@ def _run_with_events(model, ig, ctl, x, p, times, event_tol, chunk=64):
     return X, Ucmd
 
 
-def _trajectory(model, times, X, Ucmd, h_over_d, ig, label):
+def _trajectory(model, times, X, Ucmd, h_over_d, d_over_h, ig, label):
     sh = model.ship
     data = {}
     for i, (name, unit) in enumerate(zip(M.STATE_NAMES, M.STATE_UNITS)):
@@ -223,12 +272,12 @@ def _trajectory(model, times, X, Ucmd, h_over_d, ig, label):
     data["beta"] = ("time", np.arctan2(-X[M.V], X[M.U]), {"units": "rad", "long_name": "drift angle at midship"})
     data["x0_L"] = ("time", X[M.X0] / sh.L, {"units": "1", "long_name": "north position / L"})
     data["y0_L"] = ("time", X[M.Y0] / sh.L, {"units": "1", "long_name": "east position / L"})
-    k = model.factors(h_over_d)
+    k = model._factors(d_over_h)
     attrs = {
         "ship": sh.name, "ship_source": sh.source, "L": sh.L,
         "h_over_d": float(h_over_d), "inertia": model.inertia,
         "model": model.model, "model_label": model.label, "hull_correction": model.hull_correction,
-        "extrapolated": int(model.is_extrapolated(h_over_d)),
+        "extrapolated": int(model._is_extrapolated(h_over_d)),
         "k11": k["k11"], "k22": k["k22"], "k66": k["k66"],
         "integrator": "cvodes", "rtol": ig.rtol, "atol": ig.atol, "label": label,
         "method": "MMG standard method, Yasukawa & Yoshimura (2015)",

@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from shallowmass.errors import InputError
+from shallowmass.errors import InputError, check_range
 
 G = 9.80665  # [m/s²], as shallowmass.squat
 FH2_MAX = 0.999  # the symbolic form evaluates Tuck's factor at min(F_h², FH2_MAX)
@@ -63,6 +63,11 @@ def squat(ship, speed, h_over_d) -> dict:
         raise InputError("speed must be finite and >= 0 [m/s] at every sample")
     if np.any(np.isnan(hd)) or np.any(hd <= 1.0):
         raise InputError("h_over_d must be > 1 (or inf) at every sample")
+    return _squat(ship, U, hd)
+
+
+def _squat(ship, U, hd) -> dict:
+    """:func:`squat` for checked arrays U [m/s] and h/d [-] of one shape."""
     d, L = ship.d, ship.L
     h = hd * d
     deep = np.isinf(hd)
@@ -117,11 +122,19 @@ def run_summary(ship, speed, h_over_d) -> dict:
     (speed [m/s] array) at h/d [-]: max_sinkage_m, max_trim_rad, max_bow_sinkage_m,
     max_stern_sinkage_m, min_ukc_m, min_ukc_over_d, squat_grounded; NaN (UKC: inf) in deep
     water or for a ship without squat data (no squat then: NaN sinkage, static UKC)."""
-    if math.isinf(float(h_over_d)):
+    return _run_summary(ship, speed, check_range("h_over_d", h_over_d, 1.0, None, lo_open=True, allow_inf=True))
+
+
+def _run_summary(ship, speed, h_over_d: float) -> dict:
+    """:func:`run_summary` at an h/d [-] checked by the caller's entry point (> 1 or inf)."""
+    if math.isinf(h_over_d):
         return {"max_sinkage_m": math.nan, "max_trim_rad": math.nan, "max_bow_sinkage_m": math.nan,
                 "max_stern_sinkage_m": math.nan, "min_ukc_m": math.inf, "min_ukc_over_d": math.inf,
                 "squat_grounded": False}
-    r = squat(ship, speed, h_over_d)
+    U = np.asarray(speed, dtype=float)
+    if np.any(~np.isfinite(U)) or np.any(U < 0):
+        raise InputError("speed must be finite and >= 0 [m/s] at every sample")
+    r = _squat(ship, U, np.full(U.shape, h_over_d))
     nan = not has_squat(ship)
     return {
         "max_sinkage_m": math.nan if nan else float(np.nanmax(r["sinkage_m"])),

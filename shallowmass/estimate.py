@@ -30,6 +30,15 @@ def cb_shift(Cb):
     return (Cb - math.pi / 6.0) / 2.0
 
 
+def effective_d_over_h(d_over_h, Cb):
+    """Effective depth coordinate d/h_e [-] of paper (3.9) for d/h [-] and block coefficient
+    Cb [-]: h_e/d = h/d - cb_shift(Cb) written in s = d/h, s_e = s/(1 - cb_shift(Cb) s);
+    deep water s = 0 stays 0 exactly. Plain arithmetic, so floats, numpy arrays and CasADi
+    symbols alike (the maneuver model's factor Function); no checks: callers check h/d
+    (> 1 or inf) at their entry point, where 1 - cb_shift s > 0 for every Cb in (0, 1]."""
+    return d_over_h / (1.0 - cb_shift(Cb) * d_over_h)
+
+
 def effective_h_over_d(h_over_d, Cb):
     """Effective depth ratio h_e/d [-] of paper (3.9) for depth ratio h/d [-] and block
     coefficient Cb [-] (0 < Cb <= 1). Vectorised; h/d = inf stays inf."""

@@ -369,10 +369,14 @@ H_SCHEMES = ("pchip-s", "linear-s", "spline-s", "pchip-u")
 def _x_of_h(h_over_d, scheme):
     """Interpolation abscissa for h/d (numpy or casadi); increasing toward deep water for
     'pchip-u' and decreasing for the s schemes (handled by sorting the nodes)."""
-    s = 1.0 / h_over_d
+    return _x_of_s(1.0 / h_over_d, scheme)
+
+
+def _x_of_s(d_over_h, scheme):
+    """Interpolation abscissa for s = d/h (numpy or casadi): s itself, or u = sqrt(1 - s)."""
     if scheme == "pchip-u":  # u = sqrt(1 - d/h): stretches the keel-contact end
-        return (1.0 - s) ** 0.5
-    return s
+        return (1.0 - d_over_h) ** 0.5
+    return d_over_h
 
 
 def _node_slopes(x, y, scheme):
@@ -928,8 +932,10 @@ class KTable:
         return float(out) if out.ndim == 0 else out
 
     def casadi_function(self, limit, modes=("11", "22", "66"), L_over_B=None, B_over_d=None, *,
-                        extrapolate=False):
-        """casadi.Function ``k_of_h_over_d``: h_over_d [-] -> column of k for ``modes``.
+                        extrapolate=False, of="h_over_d"):
+        """casadi.Function ``k_of_h_over_d``: h_over_d [-] -> column of k for ``modes``
+        (``of="d_over_h"``: ``k_of_d_over_h``, taking s = d/h [-] itself, 0 = deep water:
+        the coordinate of the maneuver model, no 1/x on the way).
 
         L/B and B/d [-] are fixed here (bilinear weights of the table columns). The
         depth interpolant is the same piecewise cubic Hermite in s = d/h as
@@ -954,7 +960,10 @@ class KTable:
         # literal would keep only the last (zero) weight; _merge sums them
         weights = [((ia, ib), (1 - ta) * (1 - tb)), ((ia1, ib), ta * (1 - tb)),
                    ((ia, ib1), (1 - ta) * tb), ((ia1, ib1), ta * tb)]
-        h = casadi.SX.sym("h_over_d")
+        if of not in ("h_over_d", "d_over_h"):
+            raise InputError(f"of = {of!r} is not valid; expected 'h_over_d' or 'd_over_h'")
+        h = casadi.SX.sym(of)
+        x_of = _x_of_h if of == "h_over_d" else _x_of_s
         outs = []
         used = {key: w for key, w in _merge(weights).items() if w != 0.0}
         for mode in modes:
@@ -970,8 +979,8 @@ class KTable:
                                  f"and these cells have no value: {text}; use a table without undefined "
                                  f"cells for this ship")
             self._check_positive_column(col, y, m, mode, limit, float(L_over_B), float(B_over_d))
-            outs.append(_casadi_hermite(casadi, _x_of_h(h, col.scheme), col.x, y, m))
-        return casadi.Function("k_of_h_over_d", [h], [casadi.vertcat(*outs)], ["h_over_d"], ["k"])
+            outs.append(_casadi_hermite(casadi, x_of(h, col.scheme), col.x, y, m))
+        return casadi.Function(f"k_of_{of}", [h], [casadi.vertcat(*outs)], [of], ["k"])
 
 
 def _refuse_nonpositive(values, mode, limit, LB, Bd, hd):

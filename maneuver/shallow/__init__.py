@@ -92,18 +92,53 @@ def h_over_d_min(name) -> float:
     return 1.0 if name == NONE else float(SETS[name].H_OVER_D_MIN)
 
 
-def check_depth(name, h_over_d, *, extrapolate=False) -> float:
-    """Validate h/d [-] for set ``name``: h > d always; h/d >= the set's validity limit
-    unless ``extrapolate`` (then the formulas are continued, and the caller labels it)."""
+def check_h_over_d(name, h_over_d, *, extrapolate=False) -> float:
+    """Check a depth ratio for set ``name``.
+
+    Parameters
+    ----------
+    name : str or None
+        Set name (:func:`check_set`).
+    h_over_d : float
+        Water depth over draught h/d [-], > 1 (the ship floats); ``math.inf`` = deep water.
+    extrapolate : bool
+        Allow h/d below the set's validity limit (the formulas are continued; the caller
+        labels the result as an extrapolation).
+
+    Returns
+    -------
+    float
+        ``float(h_over_d)``.
+
+    Raises
+    ------
+    InputError
+        h/d ≤ 1 or NaN, an unknown set, or h/d below the set's limit without ``extrapolate``.
+    """
     h = check_range("h_over_d", h_over_d, 1.0, None, lo_open=True, allow_inf=True)
+    check_limit(name, h, extrapolate=extrapolate)
+    return h
+
+
+def check_limit(name, h_over_d: float, *, extrapolate=False) -> None:
+    """:func:`check_h_over_d` for an h/d [-] already known to be > 1 or inf (the model's
+    entry points check that once, maneuver.depth); raises InputError below the set's limit."""
     name = check_set(name)
     lim = h_over_d_min(name)
-    if not extrapolate and not math.isinf(h) and h < lim:
-        raise InputError(f"h_over_d = {h:g} is below the validity range of the correction set "
+    if not extrapolate and not math.isinf(h_over_d) and h_over_d < lim:
+        raise InputError(f"h_over_d = {h_over_d:g} is below the validity range of the correction set "
                          f"{name!r} (h_over_d >= {lim:g}, the shallowest depth of its data); "
                          f"pass extrapolate=True (CLI --extrapolate) to continue its formulas, "
                          f"labelled as an extrapolation")
-    return h
+
+
+def check_depth(name, h_over_d, *, extrapolate=False) -> float:
+    """Deprecated name of :func:`check_h_over_d` (it checks a ratio, not a depth in metres)."""
+    import warnings
+
+    warnings.warn("maneuver.shallow.check_depth is deprecated; use check_h_over_d (same arguments)",
+                  DeprecationWarning, stacklevel=2)
+    return check_h_over_d(name, h_over_d, extrapolate=extrapolate)
 
 
 def factors_numeric(ship, h_over_d, name, *, applied=True, extrapolate=True) -> dict:
@@ -111,7 +146,7 @@ def factors_numeric(ship, h_over_d, name, *, applied=True, extrapolate=True) -> 
     ``KEYS`` is present. ``applied=False`` gives the published ratios incl. the overlap."""
     import casadi as ca
 
-    h = check_depth(name, h_over_d, extrapolate=extrapolate)
+    h = check_h_over_d(name, h_over_d, extrapolate=extrapolate)
     out = {k: 1.0 for k in KEYS}
     if math.isinf(h):
         return out

@@ -1,0 +1,91 @@
+"""Water depth in the maneuver package: one coordinate, s = d/h.
+
+Users give the depth ratio h/d [-] (water depth over draught; ``inf`` = deep water) at the
+public entry points (:class:`maneuver.model.MMGModel` methods, :func:`maneuver.turning`,
+:func:`maneuver.zigzag`, :func:`maneuver.simulate`, :func:`maneuver.run_scenarios`, the
+command line). Each entry point checks h/d once and converts it once, with
+:func:`d_over_h`; everything below it — the model's parameter vector p = [d/h], the
+correction sets, the k-factor Function with the C_b shift of paper eq. (3.9)
+(:func:`shallowmass.estimate.effective_d_over_h`) and the table interpolant — works in
+s = d/h ∈ [0, 1), 0 = deep water, which is finite where h/d is not.
+
+Names: "depth" means the water depth h in metres; ratios are named ``h_over_d`` or
+``d_over_h``. This module imports neither numpy nor CasADi (the command line's start-up).
+"""
+from __future__ import annotations
+
+import math
+
+from shallowmass.errors import InputError, check_range
+
+
+def check_h_over_d(h_over_d, name: str = "h_over_d") -> float:
+    """The depth ratio h/d as a float, checked: h > d (the ship floats), NaN refused.
+
+    Parameters
+    ----------
+    h_over_d : float
+        Water depth over draught h/d [-], > 1; ``math.inf`` is deep water.
+    name : str
+        Parameter name for the error message.
+
+    Returns
+    -------
+    float
+        ``float(h_over_d)``.
+
+    Raises
+    ------
+    InputError
+        h/d ≤ 1, NaN or not a number (the message names the parameter, value and range).
+    """
+    return check_range(name, h_over_d, 1.0, None, lo_open=True, allow_inf=True)
+
+
+def d_over_h(h_over_d, name: str = "h_over_d") -> float:
+    """The model's depth coordinate s = d/h [-] of a checked h/d [-] (inf -> 0.0 exactly).
+
+    Raises
+    ------
+    InputError
+        As :func:`check_h_over_d`.
+    """
+    h = check_h_over_d(h_over_d, name)
+    return 0.0 if math.isinf(h) else 1.0 / h
+
+
+def h_over_d_of(d_over_h_value: float) -> float:
+    """h/d [-] of the coordinate s = d/h [-] (0 -> inf), for labels; no check."""
+    return math.inf if d_over_h_value == 0.0 else 1.0 / d_over_h_value
+
+
+def parse_h_over_d(values) -> list[float]:
+    """Command-line depth ratios h/d: 'inf', '3', '1.5,1.2' ... -> floats (not range-checked).
+
+    Parameters
+    ----------
+    values : iterable of str
+        Items, each one number or a comma-separated list; ``inf`` = deep water.
+
+    Returns
+    -------
+    list of float
+
+    Raises
+    ------
+    InputError
+        An item is not a number, or no item is given.
+    """
+    out = []
+    for v in values:
+        for part in str(v).split(","):
+            part = part.strip()
+            if not part:
+                continue
+            try:
+                out.append(float(part))
+            except ValueError:
+                raise InputError(f"h_over_d = {part!r} is not a number (use 'inf' for deep water)") from None
+    if not out:
+        raise InputError("h_over_d: no depth given")
+    return out
