@@ -93,7 +93,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     cpu = _pin()
     import envs  # noqa: F401
-    from envs._core import get_core
+    from envs.ship_model import get_core
 
     core = get_core()
     print(f"pinned to CPU {cpu}; ship {core.ship.name}; dt = {core.dt:.3f} s, {core.substeps} RK4 substeps per step")

@@ -27,7 +27,7 @@ SNIPPETS = {
     # deterministic, load-independent: CasADi instructions of the environment's step
     # Function (7 RK4 substeps, CSE) and of the right-hand side CVODES evaluates
     "env_step_instructions": """
-from envs._core import get_core
+from envs.ship_model import get_core
 print(get_core().step.n_instructions())
 """,
     "rhs_instructions": """

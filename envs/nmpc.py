@@ -59,9 +59,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from maneuver.state import PSI, X0, Y0, R
 from shallowmass.errors import InputError, check_range
 
-from ._core import STATE
+from .tasks import wrap as _wrap
 
 __all__ = ["NMPCParams", "NMPC", "controller_model", "SOLVERS", "MODELS", "BACKENDS"]
 
@@ -69,7 +70,7 @@ SOLVERS = ("ipopt", "sqpmethod")
 MODELS = ("default", "deep", "added-mass-only")
 BACKENDS = ("auto", "compiled", "vm")
 _NX = 8
-_X0, _Y0, _PSI = STATE["x0"], STATE["y0"], STATE["psi"]
+_X0, _Y0, _PSI = X0, Y0, PSI
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -156,7 +157,7 @@ def controller_model(name, core):
         return core.model
     from maneuver.model import MMGModel
 
-    # extrapolate=True like the environment's own model (envs._core): the controller may
+    # extrapolate=True like the environment's own model (envs.ship_model): the controller may
     # predict through water below the correction set's range
     return MMGModel(core.ship, model=name, extrapolate=True)
 
@@ -175,7 +176,7 @@ class _Transcription:
         import casadi as ca
 
         from .bathymetry import vector_size
-        from .channel import G_E, G_HD, G_HDMIN, G_TH, STRUCTURE, _geometry
+        from .tasks.channel import G_E, G_HD, G_HDMIN, G_TH, STRUCTURE, geometry
 
         self.core, self.model, self.params, self.task = core, model, params, task
         N = self.N = params.horizon
@@ -191,7 +192,7 @@ class _Transcription:
         uc = ca.SX.sym("u", 2)
         q = ca.SX.sym("q", self.n_layout)
         if task == "channel":
-            geo = _geometry(core, x, q)
+            geo = geometry(core, x, q)
             # The environment gives the model p = d/h under midship; the clamp at the
             # table's lower end only acts where the plan already violates the clearance.
             p_of_x = 1.0 / ca.fmax(geo[G_HD], core.h_min)
@@ -473,7 +474,7 @@ class NMPC:
         else:
             x = b.state
             psi_ref = self._psi_ref = x[_PSI] + _wrap(b.target - x[_PSI])
-            dh = 0.0 if math.isinf(b.h_over_d) else 1.0 / b.h_over_d
+            dh = b.d_over_h
             q = np.array([dh])
             par = np.array([self._cmd_prev, core.n0, dh, psi_ref])
         return par, q
@@ -483,7 +484,7 @@ class NMPC:
         line of sight to the centreline one ship length ahead (ChannelTransit) or
         proportional-derivative on the heading error (HeadingControl), rate-limited."""
         core, tr = self.base.core, self.tr
-        r_nd = x[STATE["r"]] * core.L / core.U0
+        r_nd = x[R] * core.L / core.U0
         if self.task == "channel":
             b = self.base.bathymetry
             e = float(b.cross_track(x[_X0], x[_Y0]))
@@ -601,7 +602,3 @@ class NMPC:
         a[0] = cmd / self.tr.dmax
         self._cmd_prev = float(a[0]) * self.tr.dmax  # what the environment will apply
         return a
-
-
-def _wrap(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi

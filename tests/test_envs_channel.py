@@ -9,8 +9,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import envs  # noqa: F401
-from envs._core import get_core
 from envs.channel import ChannelTransitEnv
+from envs.ship_model import get_core
 from shallowmass.errors import InputError
 
 ID = "ShallowWater/ChannelTransit-v0"

@@ -11,8 +11,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import envs  # noqa: F401  (registers the ids)
-from envs._core import get_core
 from envs.heading import HeadingControlEnv
+from envs.ship_model import get_core
 from shallowmass.errors import InputError
 
 ID = "ShallowWater/HeadingControl-v0"

@@ -148,8 +148,8 @@ def test_cli_json(capsys):
 def test_controller_models_are_the_three_model_choices():
     # --nmpc-model default|deep|added-mass-only map onto maneuver's model choices (issue 8):
     # the environment's own complete model, the deep-water model, the added masses alone
-    from envs._core import get_core
     from envs.nmpc import controller_model
+    from envs.ship_model import get_core
 
     core = get_core()
     assert controller_model("default", core) is core.model and core.model.model == "complete"

@@ -1,6 +1,6 @@
 """Each reward term of both environments, single and batched, against hand-computed values.
 
-The rewards are documented in envs/heading.py and envs/channel.py:
+The rewards are defined in envs/tasks/heading.py and envs/tasks/channel.py:
   HeadingControl: -|e|/pi - c |a - a_prev|^2, e = wrap(psi_target - psi) [rad]
   ChannelTransit: dx0/(U0 dt) - 0.3 (e/(W/2))^2 - c |a - a_prev|^2,
                   +10 on arrival, -20 on grounding or leaving the channel.
@@ -16,13 +16,13 @@ import math
 import numpy as np
 import pytest
 
-from envs._core import STATE
 from envs.bathymetry import ChannelBathymetry
-from envs.channel import STRUCTURE, ChannelTransitEnv
+from envs.channel import ChannelTransitEnv
 from envs.heading import HeadingControlEnv
+from envs.tasks.channel import STRUCTURE
 from envs.vector import ChannelTransitVectorEnv, HeadingControlVectorEnv
+from maneuver.state import PSI, X0, Y0
 
-PSI, X0, Y0 = STATE["psi"], STATE["x0"], STATE["y0"]
 C = 0.05  # the default action_cost of both environments
 
 
@@ -67,7 +67,7 @@ def test_heading_reward_batched():
     env = HeadingControlVectorEnv(num_envs=n, propeller_control=True, backend="vm", deep_fraction=0.0)
     env.reset(seed=4)
     for i, (psi0, target, _) in enumerate(HEADING_CASES):
-        env._X[i, PSI] = psi0
+        env._x[i, PSI] = psi0
         env.target[i] = target
     err = np.array([c[2] for c in HEADING_CASES])
     a1 = np.zeros((n, 2))
@@ -153,16 +153,15 @@ def test_channel_reward_batched():
     env.reset(seed=5)
     for i, (b, x0, y0, _, _) in enumerate(cases):
         env._P[i] = b.to_vector()
-        env._length[i], env._half_width[i] = b.length, 0.5 * b.width
-        env._X[i, X0], env._X[i, Y0], env._X[i, PSI] = x0, y0, 0.0
-    x_before = env._X[:, X0].copy()
+        env._x[i, X0], env._x[i, Y0], env._x[i, PSI] = x0, y0, 0.0
+    x_before = env._x[:, X0].copy()
     a = np.zeros((n, 2))
     a[:, 1] = (-0.5, -0.25, 0.0, 0.25, 0.5, 0.75)  # propeller commands: different action costs
     _, reward, term, _, info = env.step(a.astype(np.float32))
-    x_after = env._X[:, X0]
+    x_after = env._x[:, X0]
     for i, (b, x0, y0, event, bonus) in enumerate(cases):
         assert info["event"][i] == event and term[i] == (event is not None)
-        assert env._X[i, Y0] == y0 and env._X[i, PSI] == 0.0
+        assert env._x[i, Y0] == y0 and env._x[i, PSI] == 0.0
         expected = _expected_channel_reward(core, x_before[i], x_after[i], y0, b.width, a[i, 1] ** 2, bonus)
         assert reward[i] == pytest.approx(expected, abs=1e-12), (i, event)
     assert STRUCTURE == (2, 2, 3)  # the layout the constructed channels follow

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import maneuver.model as M
-from envs._core import get_core
 from envs.channel import ChannelTransitEnv
 from envs.heading import HeadingControlEnv
+from envs.ship_model import get_core
 from shallowmass.errors import InputError
 
 

@@ -1,5 +1,4 @@
 """Batched environments: same physics as the single ones, autoreset, Gymnasium vector API."""
-import math
 import pickle
 import warnings
 
@@ -8,7 +7,6 @@ import numpy as np
 import pytest
 
 import envs  # noqa: F401
-from envs._core import STATE
 from envs.channel import ChannelTransitEnv
 from envs.heading import HeadingControlEnv
 from envs.vector import ChannelTransitVectorEnv, HeadingControlVectorEnv
@@ -17,7 +15,7 @@ from shallowmass.errors import InputError
 
 def _copy_heading_state(vec, i, env):
     env.reset(seed=0, options={"h_over_d": float(vec.h_over_d[i]), "target_heading": float(vec.target[i])})
-    env._x[:] = vec._X[i]
+    env._x[:] = vec._x[i]
 
 
 @pytest.mark.parametrize("backend", ["vm", "auto"])
@@ -39,7 +37,7 @@ def test_heading_batch_equals_single_steps(backend):
             o, r, *_ = env.step(a[i])
             # Same Function (VM) or its compiled C twin: states agree to round-off; obs
             # are float32 (6e-8 relative) so 1e-6, rewards to 1e-9.
-            np.testing.assert_allclose(vec._X[i], env._x, rtol=1e-9, atol=1e-9 * abs(env._x).max())
+            np.testing.assert_allclose(vec._x[i], env._x, rtol=1e-9, atol=1e-9 * abs(env._x).max())
             np.testing.assert_allclose(o, obs[i], atol=1e-6)
             assert r == pytest.approx(rew[i], abs=1e-9)
 
@@ -53,8 +51,8 @@ def test_channel_batch_equals_single_steps():
         env = ChannelTransitEnv()
         env.reset(seed=0)
         env._use_bathymetry(vec.bathymetry(i))
-        env._x[:] = vec._X[i]
-        env._g[:] = vec._G[i]
+        env._x[:] = vec._x[i]
+        env._g[:] = vec._g[i]
         np.testing.assert_allclose(env._obs(), obs[i], atol=1e-6)
         singles.append(env)
     for k in range(20):
@@ -135,11 +133,3 @@ def test_bad_input():
         vec.step(np.full((2, 1), 3.0))
     with pytest.raises(InputError, match="backend"):
         HeadingControlVectorEnv(2, backend="gpu")
-
-
-def test_state_layout_constant_matches_maneuver():
-    from maneuver.model import STATE_NAMES
-
-    assert [STATE_NAMES.index(n) for n in ("u", "v_m", "r", "x0", "y0", "psi", "delta", "n_prop")] == \
-        [STATE[k] for k in ("u", "v", "r", "x0", "y0", "psi", "delta", "n")]
-    assert math.isfinite(STATE["n"])

@@ -20,14 +20,51 @@ import warnings
 
 import numpy as np
 
-from maneuver import state as _st
+from maneuver.state import NPROP, NU, NX, P_D_OVER_H
 from shallowmass.errors import InputError, check_range
 
-__all__ = ["ShipCore", "get_core", "Evaluator", "STATE", "default_substeps"]
+__all__ = ["ShipCore", "get_core", "Evaluator", "default_substeps", "cse_function",
+           "d_over_h_of", "h_over_d_of"]
 
-# State layout of the model (maneuver.state, light: no CasADi): short names for the envs.
-STATE = {"u": _st.U, "v": _st.V, "r": _st.R, "x0": _st.X0, "y0": _st.Y0, "psi": _st.PSI,
-         "delta": _st.DELTA, "n": _st.NPROP}
+
+# -- the depth coordinate ----------------------------------------------------------
+# The model's depth parameter is p = [d/h] (maneuver.state.P_D_OVER_H; 0 = deep water).
+# The environments keep d/h and convert to h/d (info, user-facing ranges) only here.
+def d_over_h_of(h_over_d):
+    """Draft / water depth d/h [-] (0 in deep water) of h/d [-] (inf in deep water).
+
+    Parameters
+    ----------
+    h_over_d : float or array_like
+        Water depth / draft [-], > 0; ``inf`` for deep water.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        1/h_over_d, exactly 0 where h_over_d is infinite.
+    """
+    return 1.0 / np.asarray(h_over_d, float) if np.ndim(h_over_d) else 1.0 / float(h_over_d)
+
+
+def h_over_d_of(d_over_h):
+    """Water depth / draft h/d [-] (inf in deep water) of d/h [-] (0 in deep water).
+
+    Parameters
+    ----------
+    d_over_h : float or array_like
+        Draft / water depth [-], in [0, 1); 0 for deep water.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        1/d_over_h, ``inf`` where d_over_h is 0.
+    """
+    if isinstance(d_over_h, (float, int)) or np.ndim(d_over_h) == 0:
+        d = float(d_over_h)
+        return math.inf if d == 0.0 else 1.0 / d
+    d = np.asarray(d_over_h, float)
+    with np.errstate(divide="ignore"):
+        return 1.0 / d
 
 
 class Evaluator:
@@ -109,7 +146,7 @@ class ShipCore:
         self.L, self.B, self.d, self.U0 = s.L, s.B, s.d, s.speed
         self.delta_max = s.rudder_limit
         self.x_init = np.asarray(self.model.initial_state(), float).reshape(-1)
-        self.n0 = float(self.x_init[STATE["n"]])
+        self.n0 = float(self.x_init[NPROP])
         self.dt = dt_nd * self.L / self.U0
         self.substeps = default_substeps(s, self.dt) if substeps is None else int(substeps)
         self.np = int(self.model.parameters(math.inf).size)
@@ -123,8 +160,8 @@ class ShipCore:
         self.h_valid = max(self.h_min, self.model.h_over_d_min)
         self._compiled = {}
 
-        x = ca.SX.sym("x", 8)
-        u = ca.SX.sym("u", 2)
+        x = ca.SX.sym("x", NX)
+        u = ca.SX.sym("u", NU)
         p = ca.SX.sym("p", self.np)
         self.step = cse_function("env_step", [x, u, p], [self.advance(x, u, p)],
                                  ["x", "u", "p"], ["x_next"])
@@ -145,9 +182,41 @@ class ShipCore:
         return np.asarray(self.model.parameters(h_over_d), float).reshape(-1)
 
     def factors(self, h_over_d):
-        """(k11, k22, k66) used by the model at h/d."""
+        """(k11, k22, k66) [-] used by the model at h/d [-] (inf: deep), as floats."""
         f = self.model.factors(h_over_d)
         return float(f["k11"]), float(f["k22"]), float(f["k66"])
+
+    def set_depth(self, p, d_over_h, rows=Ellipsis):
+        """Write the depth d/h [-] (0 = deep) into parameter vector(s) ``p`` in place.
+
+        The one place where the environments fill the model's depth parameter
+        (maneuver.state.P_D_OVER_H).
+
+        Parameters
+        ----------
+        p : numpy.ndarray, shape (np,) or (m, np)
+            Parameter vector(s), the step Function's input buffer.
+        d_over_h : float or numpy.ndarray
+            Draft / water depth [-], one per row written.
+        rows : index, optional
+            The rows of a 2-D ``p`` to write (a boolean mask or indices); all by default.
+        """
+        p[rows, P_D_OVER_H] = d_over_h
+
+    def factors_at(self, d_over_h):
+        """The k11, k22, k66 [-] the model uses at depths d/h [-] (0 = deep).
+
+        Parameters
+        ----------
+        d_over_h : float or array_like, shape (m,)
+
+        Returns
+        -------
+        numpy.ndarray, shape (m, 3)
+            One row (k11, k22, k66) per depth (the model's own CasADi factor Function).
+        """
+        d = np.asarray(d_over_h, float).reshape(1, -1)
+        return np.asarray(self.model.factor_function(d)).reshape(3, -1).T
 
     def backend_function(self, fn, backend):
         """``fn`` for a backend: "vm" (as is), "compiled" (C, raises CompileError), "auto"."""

@@ -1,0 +1,280 @@
+"""Base classes of the environments: what every single and batched ship environment shares.
+
+- :class:`RebindOnUnpickle`: pickling of environments whose numpy buffers are bound to
+  a CasADi evaluator;
+- :class:`ShipEnv` (``gymnasium.Env``): one ship — the start of ``step()`` (action
+  check, actuator commands, one model step, the finite check, the clock), the state,
+  the lazily made renderer;
+- :class:`BatchedShipEnv` (``gymnasium.vector.VectorEnv``): ``num_envs`` ships — the same
+  start of ``step()`` over the batch, the time limit, NEXT_STEP autoreset and ``info``
+  masks.
+
+A task's environment pair subclasses these two and calls the task's functions
+(:mod:`envs.tasks`); docs/envs.md, "Adding an environment".
+"""
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from maneuver.state import DELTA_CMD, N_CMD, X0, Y0
+from shallowmass.errors import InputError, check_range
+
+from .inputs import FIRST_RESET, StepBeforeReset, read_actions
+from .tasks import observation_array
+
+__all__ = ["RebindOnUnpickle", "ShipEnv", "BatchedShipEnv"]
+
+
+class RebindOnUnpickle:
+    """Pickling for environments whose numpy buffers are bound to a CasADi evaluator
+    (``self._eval``, made with the views named in ``_BOUND`` by ``self._bind()``).
+
+    The buffers' contents travel; the evaluator and its views are rebuilt on unpickling,
+    so a pickled environment continues its episode exactly. A renderer is not pickled.
+    """
+
+    _BOUND: tuple = ()
+
+    def __getstate__(self):
+        state = self.__dict__.copy()
+        if "_renderer" in state:
+            state["_renderer"] = None
+        state["_buffers"] = [a.copy() for a in self._eval.args + self._eval.res]
+        for k in ("_eval",) + self._BOUND:
+            state.pop(k, None)
+        return state
+
+    def __setstate__(self, state):
+        buffers = state.pop("_buffers")
+        self.__dict__.update(state)
+        self._bind()
+        for dst, src in zip(self._eval.args + self._eval.res, buffers):
+            dst[...] = src
+
+
+class _Stepping(RebindOnUnpickle):
+    """The start of every ``step()``, single or batched: commands, model step, checks.
+
+    Subclasses bind ``self._x`` (state, (..., 8)), ``self._u`` (commands, (..., 2)) and
+    ``self._xn`` (next state) to ``self._eval``'s buffers and set ``self.core``
+    (:class:`envs.ship_model.ShipCore`) and ``self.propeller_control``.
+    """
+
+    def _advance(self, a):
+        """Command the action components ``a`` [-], step the model over dt.
+
+        ``a[0]`` is the rudder command δ_cmd = a δ_max [rad]; with propeller control
+        ``a[1]`` sets n_cmd = n0 (1 + a/2) [1/s] (floats for one ship, (n,) arrays for
+        a batch). The new state is in ``self._x``.
+
+        Raises
+        ------
+        RuntimeError
+            The model returned a non-finite state (a bug).
+        """
+        core, u = self.core, self._u.T  # command components (a view of the buffer)
+        u[DELTA_CMD] = a[0] * core.delta_max
+        if self.propeller_control:
+            u[N_CMD] = core.n0 * (1.0 + 0.5 * a[1])
+        self._eval()
+        xn = self._xn
+        if not np.isfinite(xn).all():
+            raise RuntimeError(f"the maneuver model returned a non-finite state {xn.tolist()}; "
+                               f"this is a bug, please report it")
+        self._x[...] = xn
+
+
+def action_space(propeller_control):
+    """The normalised action space: Box [−1, 1]^k, float32, k = 2 with propeller control, else 1."""
+    return spaces.Box(-1.0, 1.0, (2 if propeller_control else 1,), np.float32)
+
+
+class ShipEnv(_Stepping, gym.Env):
+    """What the single-ship environments share beyond Gymnasium.
+
+    Subclasses set ``core``, ``propeller_control``, the spaces, and bind the buffers
+    (``_bind``); they call :meth:`_start_step` at the start of ``step()``.
+    """
+
+    _renderer = None
+    _started = False  # step() refuses until the first reset()
+
+    @property
+    def state(self):
+        """Model state [u, v_m, r, x0, y0, psi, delta, n_prop] (copy) [SI, rad]."""
+        return self._x.copy()
+
+    def _new_episode(self):
+        """Bookkeeping of a reset: clock, previous action, commands."""
+        self.time = 0.0
+        self._a_prev = [0.0] * self.action_space.shape[0]
+        self._u[:] = (0.0, self.core.n0)
+        self._started = True
+
+    def _start_step(self, action):
+        """The start of ``step()``: refuse before reset, check the action, advance the
+        model by dt, advance the clock.
+
+        Returns
+        -------
+        a : list of float
+            The checked action components [-].
+        x : list of float
+            The state components after the step [SI, rad].
+
+        Raises
+        ------
+        StepBeforeReset
+            ``step()`` before the first ``reset()``.
+        InputError
+            A malformed or out-of-range action.
+        """
+        if not self._started:
+            raise StepBeforeReset(FIRST_RESET)
+        a = read_actions(action, self.action_space.shape, as_list=True)
+        self._advance(a)
+        self.time += self.core.dt
+        return a, self._x.tolist()
+
+    def _end_step(self, a):
+        """The end of ``step()``: remember the action, record the track, draw in human mode."""
+        self._a_prev = a
+        if self.render_mode:
+            self._track.append((float(self._x[X0]), float(self._x[Y0])))
+            if self.render_mode == "human":
+                self.render()
+
+    def _model_info(self, info):
+        """``info`` of one ship: the task's entries as Python scalars, the model names, the time."""
+        out = dict(info)  # Python scalars: the task's functions ran on floats
+        out["model"] = self.core.description["model"]
+        out["hull_correction"] = self.core.description["hull_correction"]
+        out["time"] = self.time
+        return out
+
+    def _get_renderer(self, **kwargs):
+        """The renderer for self.render_mode (made on first use), or None with Gymnasium's
+        warning when the environment was made without a render_mode."""
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
+            return None
+        if self._renderer is None:
+            from .render import Renderer
+
+            self._renderer = Renderer(self.render_mode, **kwargs)
+        return self._renderer
+
+    def close(self):
+        """Close the renderer's window, if one was made."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+class BatchedShipEnv(_Stepping, VectorEnv):
+    """What the batched environments share: spaces, actions, time limit, autoreset, infos.
+
+    Autoreset mode NEXT_STEP (Gymnasium's default): the step after an episode ended
+    resets that sub-environment, ignores its action and returns reward 0. Subclasses
+    implement ``_reset_envs(mask)`` and call :meth:`_setup`, :meth:`_start_step` and
+    :meth:`_finish`.
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def _setup(self, num_envs, core, propeller_control, max_episode_steps, backend, obs_lo, obs_hi,
+               render_mode):
+        if render_mode is not None:
+            raise InputError(f"render_mode = {render_mode!r}: the batched environment does not render (None only)")
+        self.num_envs = int(check_range("num_envs", num_envs, 1, 1_000_000))
+        self.core = core
+        self.propeller_control = bool(propeller_control)
+        self.max_episode_steps = int(check_range("max_episode_steps", max_episode_steps, 1, None))
+        self.backend = backend
+        self.single_action_space = action_space(self.propeller_control)
+        self.single_observation_space = spaces.Box(obs_lo, obs_hi, dtype=np.float32)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self._obs_lo, self._obs_hi = obs_lo, obs_hi
+        # which maneuver model runs, per sub-environment like every info entry
+        self._model_names = {k: np.full(self.num_envs, core.description[k], dtype=object)
+                             for k in ("model", "hull_correction")}
+        n = self.num_envs
+        self._a_prev = np.zeros((n,) + self.single_action_space.shape)
+        self._steps = np.zeros(n, np.int64)
+        self._time = np.zeros(n)
+        self._needs_reset = np.zeros(n, bool)
+
+    def _reset_all(self, seed, options):
+        super().reset(seed=seed)
+        if options:
+            raise InputError(f"reset options {sorted(options)} are not supported by the batched environment")
+        self._reset_envs(np.ones(self.num_envs, bool))
+
+    def _start_step(self, actions):
+        """The start of ``step()`` over the batch: check the actions, advance every ship.
+
+        Returns
+        -------
+        a : numpy.ndarray, shape (num_envs, n_act)
+        reset_mask : numpy.ndarray of bool, shape (num_envs,)
+            The sub-environments whose episode ended in the previous step (autoreset now).
+        x : numpy.ndarray, shape (8, num_envs)
+            The state components after the step (a transposed view of the state buffer).
+
+        Raises
+        ------
+        InputError
+            Malformed or out-of-range actions.
+        """
+        a = read_actions(actions, self.action_space.shape, "actions")
+        reset_mask = self._needs_reset.copy()
+        self._advance(a.T)
+        return a, reset_mask, self._x.T
+
+    def _finish(self, reward, terminated, a, reset_mask):
+        """Time limit, action bookkeeping and NEXT_STEP autoreset after a batched step.
+
+        Returns
+        -------
+        (reward, terminated, truncated) : numpy.ndarray, shape (num_envs,) each
+        """
+        self._steps += 1
+        self._time += self.core.dt
+        self._a_prev[:] = a
+        truncated = (self._steps >= self.max_episode_steps) & ~terminated
+        if reset_mask.any():
+            self._reset_envs(reset_mask)
+            reward[reset_mask] = 0.0
+            terminated[reset_mask] = False
+            truncated[reset_mask] = False
+        self._needs_reset = terminated | truncated
+        return reward, terminated, truncated
+
+    def _reset_common(self, mask):
+        self._steps[mask] = 0
+        self._time[mask] = 0.0
+        self._a_prev[mask] = 0.0
+        self._needs_reset[mask] = False
+        self._u[mask] = (0.0, self.core.n0)
+
+    def _observe(self, components):
+        return observation_array(components, self._obs_lo, self._obs_hi)
+
+    def _infos(self, info):
+        """Gymnasium's vector ``info``: each entry (copied) with its ``_key`` mask (all
+        True), plus the model names and the time of every sub-environment."""
+        info = dict(info)
+        info.update(self._model_names, time=self._time)
+        out = {}
+        for k, v in info.items():
+            out[k] = np.array(v)
+            out["_" + k] = np.ones(self.num_envs, bool)
+        return out
+
+    def close_extras(self, **kwargs):
+        pass

@@ -1,0 +1,339 @@
+"""ChannelTransit: transit a winding dredged channel over shoals without grounding.
+
+The task's one definition — parameters, the channel geometry seen from the ship (a
+CasADi expression evaluated inside the step Function), episode draws, observation,
+reward, termination events, ``info`` — used by :class:`envs.channel.ChannelTransitEnv`
+(one ship) and :class:`envs.vector.ChannelTransitVectorEnv` (a batch). The numpy
+functions work on components (:mod:`envs.tasks`): ``x[k]`` state component k of
+:mod:`maneuver.state` [SI, rad], ``g[G_*]`` the geometry seen from the ship, ``P[j]``
+the channel layout of :meth:`envs.bathymetry.ChannelBathymetry.to_vector` (P[0]
+length, P[1] width [m]) — floats for one ship, (n,) arrays for n.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from maneuver.squat import G as SQUAT_G
+from maneuver.state import DELTA, NPROP, NU, NX, PSI, X0, Y0, R, U, V
+from shallowmass.errors import check_range
+
+from ..bathymetry import random_channel_vectors, symbolic_terms, vector_size
+from . import action_change_cost, wrap
+
+__all__ = ["ChannelTask", "STRUCTURE", "NG", "OBS_LOW", "OBS_HIGH", "EVENTS", "geometry",
+           "build_channel_functions", "draw_episodes", "observation", "events", "reward", "info"]
+
+STRUCTURE = (2, 2, 3)  # bends, shoal stretches, round shoals of random_channel
+# Geometry vector g after a step: h/d mid, 1 + the dynamic under-keel clearance / d (the
+# smallest of bow, midship, stern, with the squat at the current speed), e [m], θ,
+# θ(x0+L), θ(x0+3L) [rad], h/d 1 L and 2 L ahead, midship sinkage [m], trim [rad] (bow
+# down), 1 + the static clearance / d.
+G_HD, G_HDMIN, G_E, G_TH, G_TH1, G_TH3, G_HD1, G_HD2, G_SINK, G_TRIM, G_HDSTATIC = range(11)
+NG = 11
+ARRIVE_BONUS, FAIL_PENALTY, OFFSET_WEIGHT = 10.0, -20.0, 0.3
+#: Event names by code (``events`` returns the codes): 0 none, then the terminal events.
+EVENTS = (None, "grounded", "left_channel", "arrived")
+NO_EVENT, GROUNDED, LEFT_CHANNEL, ARRIVED = range(4)
+
+_BONUS = np.array([0.0, FAIL_PENALTY, FAIL_PENALTY, ARRIVE_BONUS])  # by event code
+_EVENT_NAMES = np.array(EVENTS, dtype=object)
+
+#: Observation bounds (see :class:`envs.channel.ChannelTransitEnv`).
+OBS_LOW = np.array([-3, -1, -2, -0.5, -1, -1, 0, 0, 0, 0, -1, -1, -0.5, 0, -1], np.float32)
+OBS_HIGH = np.array([3, 1, 2, 1.5, 1, 1, 2, 5, 5, 5, 1, 1, 1.5, 2, 4], np.float32)
+
+
+@dataclass(frozen=True, kw_only=True)
+class ChannelTask:
+    """Parameters of the ChannelTransit task (checked on construction).
+
+    Parameters
+    ----------
+    ukc_min : float
+        Grounding threshold of the dynamic under-keel clearance / draft [-], in
+        (−1, 1]; the environments also require ≥ the model table's end minus 1
+        (:meth:`checked_against`).
+    min_h_over_d, max_h_over_d : float
+        Range of water depth / draft along the centreline [-]:
+        1 + ukc_min < min_h_over_d ≤ max_h_over_d ≤ 5.
+    length_in_ship_lengths : float
+        Channel length / L [-], in [4, 200].
+    action_cost : float
+        Weight c of the action-change penalty [-], ≥ 0.
+
+    Raises
+    ------
+    InputError
+        A value outside its range (the message names it).
+    """
+
+    ukc_min: float = 0.15
+    min_h_over_d: float = 1.3
+    max_h_over_d: float = 3.0
+    length_in_ship_lengths: float = 16.0
+    action_cost: float = 0.05
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        set_(self, "ukc_min", check_range("ukc_min", self.ukc_min, -1.0, 1.0, lo_open=True))
+        set_(self, "min_h_over_d", check_range("min_h_over_d", self.min_h_over_d, 1.0 + self.ukc_min, None,
+                                               lo_open=True))
+        set_(self, "max_h_over_d", check_range("max_h_over_d", self.max_h_over_d, self.min_h_over_d, 5.0))
+        set_(self, "length_in_ship_lengths",
+             check_range("length_in_ship_lengths", self.length_in_ship_lengths, 4.0, 200.0))
+        set_(self, "action_cost", check_range("action_cost", self.action_cost, 0.0, None))
+
+    def checked_against(self, h_min):
+        """Self, after checking that 1 + ukc_min ≥ ``h_min`` (the k table's end, h/d [-]),
+        so that the model is never asked for a depth its table has no value for.
+
+        Raises
+        ------
+        InputError
+            ``ukc_min`` < h_min − 1.
+        """
+        check_range("ukc_min", self.ukc_min, h_min - 1.0, 1.0)
+        return self
+
+
+# -- the channel seen from the ship (CasADi, inside the step Function) -----------------
+def geometry(core, x, P):
+    """Symbolic geometry vector g (layout ``G_*``, length NG) of state x over layout P.
+
+    Parameters
+    ----------
+    core : envs.ship_model.ShipCore
+        The ship (L, d [m], its squat coefficients).
+    x : casadi.SX, 8 × 1
+        Model state [SI, rad].
+    P : casadi.SX
+        Channel layout (``vector_size(STRUCTURE)`` × 1).
+
+    Returns
+    -------
+    casadi.SX, NG × 1
+    """
+    import casadi as ca
+
+    from maneuver.squat import squat_casadi
+
+    L, d = core.L, core.d
+    x0, y0, psi = x[X0], x[Y0], x[PSI]
+    c, s = ca.cos(psi), ca.sin(psi)
+
+    def depth(px, py):
+        return symbolic_terms(px, py, P, STRUCTURE)[0] / d
+
+    h_mid, e, _, th = symbolic_terms(x0, y0, P, STRUCTURE)
+    hd_mid = h_mid / d
+    hd_bow = depth(x0 + 0.5 * L * c, y0 + 0.5 * L * s)
+    hd_stern = depth(x0 - 0.5 * L * c, y0 - 0.5 * L * s)
+    th1 = symbolic_terms(x0 + L, y0, P, STRUCTURE)[3]
+    th3 = symbolic_terms(x0 + 3 * L, y0, P, STRUCTURE)[3]
+    # squat at the current speed over the depth under midship (maneuver.squat): the
+    # dynamic clearance at bow, midship and stern decides grounding
+    speed = ca.sqrt(x[U] * x[U] + x[V] * x[V])
+    sink, trim, s_bow, s_stern = squat_casadi(core.ship, speed, ca.fmax(hd_mid, 1.0 + 1e-6))
+    fh2 = speed * speed / (SQUAT_G * ca.fmax(h_mid, 1e-9))
+    hd_dyn = ca.fmin(hd_mid - sink / d, ca.fmin(hd_bow - s_bow / d, hd_stern - s_stern / d))
+    hd_dyn = ca.if_else(fh2 < 1.0, hd_dyn, 0.0)  # F_h >= 1: no subcritical squat, grounded
+    hd_static = ca.fmin(hd_mid, ca.fmin(hd_bow, hd_stern))
+    return ca.vertcat(hd_mid, hd_dyn, e, th, th1, th3,
+                      depth(x0 + L * c, y0 + L * s), depth(x0 + 2 * L * c, y0 + 2 * L * s),
+                      sink, trim, hd_static)
+
+
+def build_channel_functions(core):
+    """(geo, step) CasADi Functions of the channel task for ``core``.
+
+    ``geo(x, P) -> (g, used)``; ``step(x, u, P) -> (x_next, g_next, used)`` where
+    ``used`` = [h/d, k11, k22, k66] [-] at the ship's position before the step: the
+    depth under midship whose d/h is the model's depth parameter for the whole step
+    (all substeps), and the factors the model used.
+
+    Raises
+    ------
+    RuntimeError
+        The model's parameter vector is not p = [d/h] (this wiring would need revising).
+    """
+    import casadi as ca
+
+    if core.np != 1:  # maneuver.model: p = [d_over_h]; a longer p needs this wiring revised
+        raise RuntimeError(f"the maneuver model has {core.np} parameters; ChannelTransit expects p = [d/h]")
+    x = ca.SX.sym("x", NX)
+    u = ca.SX.sym("u", NU)
+    P = ca.SX.sym("P", vector_size(STRUCTURE))
+    g = geometry(core, x, P)
+    hd = g[G_HD]
+    p = 1.0 / hd  # the model's depth parameter d/h (maneuver.model: p = [d_over_h])
+    used = ca.vertcat(hd, core.factor_function()(p))
+    geo = ca.Function("chan_geo", [x, P], [g, used], ["x", "P"], ["g", "used"], {"cse": True})
+    xn = core.advance(x, u, p)
+    step = ca.Function("chan_step", [x, u, P], [xn, geometry(core, xn, P), used],
+                       ["x", "u", "P"], ["x_next", "g", "used"], {"cse": True})
+    return geo, step
+
+
+_FUNCTIONS = {}
+
+
+def channel_functions(core):
+    """:func:`build_channel_functions` of ``core``, cached per process (by ``core.key``)."""
+    if core.key not in _FUNCTIONS:
+        _FUNCTIONS[core.key] = build_channel_functions(core)
+    return _FUNCTIONS[core.key]
+
+
+# -- the task in numpy -----------------------------------------------------------------
+def draw_episodes(rng, m, core, task):
+    """The random starts of m episodes: channels and initial states.
+
+    Draws from ``rng`` m channels (:func:`envs.bathymetry.random_channel_vectors`: 16 L
+    long by default, 5–7 B wide, two bends, two shoal stretches, three round shoals),
+    then per episode the start offset from the centreline, U(−0.2, 0.2) W/2 along the
+    normal, and the heading, the channel direction + U(−5°, 5°); the ship starts one
+    ship length into the channel in the approach state of ``core``.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+    m : int
+        Number of episodes, ≥ 0.
+    core : envs.ship_model.ShipCore
+    task : ChannelTask
+
+    Returns
+    -------
+    P : numpy.ndarray, shape (m, vector_size(STRUCTURE))
+        Channel layouts [m, rad].
+    x : numpy.ndarray, shape (m, 8)
+        Initial model states [SI, rad].
+    """
+    P = random_channel_vectors(rng, m, ship_length=core.L, beam=core.B, draft=core.d,
+                               min_h_over_d=task.min_h_over_d, max_h_over_d=task.max_h_over_d,
+                               length_in_ship_lengths=task.length_in_ship_lengths)
+    u = rng.random((m, 2))
+    A, lam, ph = P[:, 5:11:3], P[:, 6:11:3], P[:, 7:11:3]  # the bends (STRUCTURE[0] = 2)
+    k = 2.0 * math.pi / lam
+    yc = np.sum(A * np.sin(k * core.L + ph), axis=1)
+    th = np.arctan(np.sum(A * k * np.cos(k * core.L + ph), axis=1))
+    off = (-0.2 + 0.4 * u[:, 0]) * 0.5 * P[:, 1]
+    x = np.repeat(core.x_init[None, :], m, axis=0)
+    x[:, X0] = core.L - off * np.sin(th)
+    x[:, Y0] = yc + off * np.cos(th)
+    x[:, PSI] = th + np.radians(-5.0 + 10.0 * u[:, 1])
+    return P, x
+
+
+def observation(core, x, g, P):
+    """The raw observation components (before the guard clip to OBS_LOW/OBS_HIGH).
+
+    Parameters
+    ----------
+    core : envs.ship_model.ShipCore
+        Scales U0 [m/s], L [m], δ_max [rad], n0 [1/s].
+    x : sequence of 8 floats, or numpy.ndarray (8, n)
+        Model state components [SI, rad] (:mod:`envs.tasks`).
+    g : sequence of NG floats, or numpy.ndarray (NG, n)
+        Geometry components of those states (``G_*``).
+    P : sequence, or numpy.ndarray (vector_size(STRUCTURE), n)
+        Channel layout components (P[0] length, P[1] width [m]).
+
+    Returns
+    -------
+    tuple of 15 floats or (n,) arrays
+        e/(W/2), wrap(θ − ψ)/π, r L/U0, u/U0, v/U0, δ/δ_max, n/n0, h/d under midship,
+        1 L and 2 L ahead, wrap(θ(x0 + L) − ψ)/π, wrap(θ(x0 + 3L) − ψ)/π, x0/length,
+        W/L, dynamic under-keel clearance / d [-].
+    """
+    psi = x[PSI]
+    return (g[G_E] / (0.5 * P[1]), wrap(g[G_TH] - psi) / math.pi, x[R] * (core.L / core.U0),
+            x[U] / core.U0, x[V] / core.U0, x[DELTA] / core.delta_max, x[NPROP] / core.n0,
+            g[G_HD], g[G_HD1], g[G_HD2], wrap(g[G_TH1] - psi) / math.pi, wrap(g[G_TH3] - psi) / math.pi,
+            x[X0] / P[0], P[1] / core.L, g[G_HDMIN] - 1.0)
+
+
+def events(x, g, P, task):
+    """The terminal event after a step, as a code into :data:`EVENTS`.
+
+    Grounded: dynamic under-keel clearance < ``ukc_min`` d at bow, midship or stern;
+    else left the channel: |e| > W/2 or x0 < 0; else arrived: x0 ≥ length.
+
+    Parameters
+    ----------
+    x, g, P : components (see :func:`observation`)
+        State, geometry and layout after the step.
+    task : ChannelTask
+        ``ukc_min`` [-].
+
+    Returns
+    -------
+    int or numpy.ndarray of int (n,)
+        NO_EVENT (0), GROUNDED (1), LEFT_CHANNEL (2) or ARRIVED (3).
+    """
+    grounded = g[G_HDMIN] - 1.0 < task.ukc_min
+    left = (abs(g[G_E] / (0.5 * P[1])) > 1.0) | (x[X0] < 0.0)
+    arrived = x[X0] >= P[0]
+    # the first that holds, in this order; arithmetic on the flags (Python bools or bool
+    # arrays alike, 1 - flag is "not"): a nested numpy where costs more than the step
+    return grounded * GROUNDED + (1 - grounded) * (left * LEFT_CHANNEL + (1 - left) * arrived * ARRIVED)
+
+
+def reward(core, x0_before, x, g, P, a, a_prev, event, task):
+    """Δx0/(U0 dt) − 0.3 (e/(W/2))² − c |a − a_prev|², +10 on arrival, −20 on grounding
+    or leaving the channel [-].
+
+    Parameters
+    ----------
+    core : envs.ship_model.ShipCore
+        U0 [m/s], dt [s].
+    x0_before : float or numpy.ndarray (n,)
+        North position before the step [m].
+    x, g, P : components (see :func:`observation`)
+        State, geometry and layout after the step.
+    a, a_prev : action components
+        This step's and the previous step's actions [-].
+    event : int or numpy.ndarray of int (n,)
+        :func:`events` of the step.
+    task : ChannelTask
+        ``action_cost`` c.
+
+    Returns
+    -------
+    float or numpy.ndarray (n,)
+        1 per step at full speed straight up the centreline with a steady action.
+    """
+    en = g[G_E] / (0.5 * P[1])
+    progress = (x[X0] - x0_before) * (1.0 / (core.U0 * core.dt))
+    return progress - OFFSET_WEIGHT * en * en - task.action_cost * action_change_cost(a, a_prev) + _BONUS[event]
+
+
+def info(g, used, event, h_valid):
+    """The task's ``info`` entries.
+
+    Parameters
+    ----------
+    g : sequence of NG floats, or numpy.ndarray (NG, n)
+        Geometry components after the step.
+    used : sequence of 4 floats, or numpy.ndarray (4, n)
+        [h/d, k11, k22, k66] [-] used by the step.
+    event : int or numpy.ndarray of int (n,)
+        :func:`events` codes.
+    h_valid : float
+        Lower end of the model's validity range, h/d [-].
+
+    Returns
+    -------
+    dict
+        h_over_d, k11, k22, k66 [-], depth_extrapolated (h/d < h_valid), ukc_over_d,
+        static_ukc_over_d [-], sinkage_m [m], trim_rad [rad], cross_track [m], event
+        (name or None).
+    """
+    return {"h_over_d": used[0], "k11": used[1], "k22": used[2], "k66": used[3],
+            "depth_extrapolated": used[0] < h_valid,
+            "ukc_over_d": g[G_HDMIN] - 1.0, "static_ukc_over_d": g[G_HDSTATIC] - 1.0,
+            "sinkage_m": g[G_SINK], "trim_rad": g[G_TRIM], "cross_track": g[G_E],
+            "event": _EVENT_NAMES[event]}

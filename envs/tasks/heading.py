@@ -1,0 +1,189 @@
+"""HeadingControl: turn to and hold a target heading in water of uniform depth.
+
+The task's one definition — parameters, episode draws, observation, reward, termination,
+``info`` — used by :class:`envs.heading.HeadingControlEnv` (one ship) and
+:class:`envs.vector.HeadingControlVectorEnv` (a batch). The functions work on
+components (:mod:`envs.tasks`): ``x[k]`` state component k of :mod:`maneuver.state`,
+floats for one ship, (n,) arrays for n. The environment docstrings describe the task
+for users.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from maneuver.state import DELTA, NPROP, PSI, R, U, V
+from shallowmass.errors import check_range
+
+from ..inputs import check_h_over_d_range, check_heading_range
+from ..ship_model import h_over_d_of
+from . import action_change_cost, wrap
+
+__all__ = ["HeadingTask", "OBS_LOW", "OBS_HIGH", "draw_episodes", "heading_error", "observation",
+           "reward", "terminated", "info"]
+
+#: Observation bounds (heading error, yaw rate, u, v, rudder, d/h, revolutions; see
+#: :class:`envs.heading.HeadingControlEnv`).
+OBS_LOW = np.array([-1.0, -2.0, -0.5, -1.0, -1.0, 0.0, 0.0], np.float32)
+OBS_HIGH = np.array([1.0, 2.0, 1.5, 1.0, 1.0, 1.0, 2.0], np.float32)
+
+
+@dataclass(frozen=True, kw_only=True)
+class HeadingTask:
+    """Parameters of the HeadingControl task (checked on construction).
+
+    Parameters
+    ----------
+    h_over_d_range : (float, float)
+        (h_min, h_max) of the finite water depths / draft drawn [-], 1 ≤ h_min ≤ h_max;
+        the environments also require h_min ≥ the model's validity limit
+        (:meth:`checked_against`).
+    deep_fraction : float
+        Probability of deep water (h/d = ∞) per episode, in [0, 1].
+    target_change_range : (float, float)
+        (min, max) of |ψ_target − ψ_0| [rad], 0 ≤ min ≤ max ≤ π.
+    action_cost : float
+        Weight c of the action-change penalty [-], ≥ 0.
+
+    Raises
+    ------
+    InputError
+        A value outside its range (the message names it).
+    """
+
+    h_over_d_range: tuple = (1.2, 5.0)
+    deep_fraction: float = 0.2
+    target_change_range: tuple = (math.radians(10.0), math.pi)
+    action_cost: float = 0.05
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        set_(self, "h_over_d_range", check_h_over_d_range("h_over_d_range", self.h_over_d_range, 1.0))
+        set_(self, "deep_fraction", check_range("deep_fraction", self.deep_fraction, 0.0, 1.0))
+        set_(self, "target_change_range", check_heading_range("target_change_range", self.target_change_range))
+        set_(self, "action_cost", check_range("action_cost", self.action_cost, 0.0, None))
+
+    def checked_against(self, h_valid):
+        """Self, after checking that the shallowest depth is ≥ ``h_valid`` (h/d [-]).
+
+        Raises
+        ------
+        InputError
+            ``h_over_d_range[0]`` < h_valid (the model has no valid value there).
+        """
+        check_h_over_d_range("h_over_d_range", self.h_over_d_range, h_valid)
+        return self
+
+
+def draw_episodes(rng, m, task):
+    """The random starts of m episodes.
+
+    Draws, in this order from ``rng`` (a :class:`numpy.random.Generator`): the initial
+    headings ψ_0 ~ U(−π, π), the deep-water flags (probability ``task.deep_fraction``),
+    d/h ~ U(1/h_max, 1/h_min) for the finite depths only (favouring the shallow end,
+    where the ship changes most), the target changes ~ U(target_change_range) and their
+    signs. One episode (m = 1) consumes the generator as the single environment always
+    has, so a batch of one and the single environment draw the same episodes.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+    m : int
+        Number of episodes, ≥ 0.
+    task : HeadingTask
+
+    Returns
+    -------
+    psi0 : numpy.ndarray, shape (m,)
+        Initial headings [rad].
+    d_over_h : numpy.ndarray, shape (m,)
+        Draft / water depth [-], 0 for deep water.
+    target : numpy.ndarray, shape (m,)
+        Target headings [rad], wrapped to [−π, π).
+    """
+    lo, hi = task.h_over_d_range
+    psi0 = rng.uniform(-math.pi, math.pi, m)
+    deep = rng.uniform(size=m) < task.deep_fraction
+    d_over_h = np.zeros(m)
+    d_over_h[~deep] = rng.uniform(1.0 / hi, 1.0 / lo, int(m - deep.sum()))
+    change = rng.uniform(*task.target_change_range, m) * np.where(rng.uniform(size=m) < 0.5, 1.0, -1.0)
+    return psi0, d_over_h, wrap(psi0 + change)
+
+
+def heading_error(x, target):
+    """e = wrap(ψ_target − ψ) [rad] of state components x and target headings [rad]."""
+    return wrap(target - x[PSI])
+
+
+def observation(core, x, target, d_over_h):
+    """The raw observation components (before the guard clip to OBS_LOW/OBS_HIGH).
+
+    Parameters
+    ----------
+    core : envs.ship_model.ShipCore
+        Scales U0 [m/s], L [m], δ_max [rad], n0 [1/s].
+    x : sequence of 8 floats, or numpy.ndarray (8, n)
+        Model state components [SI, rad] (:mod:`envs.tasks`).
+    target : float or numpy.ndarray (n,)
+        Target headings [rad].
+    d_over_h : float or numpy.ndarray (n,)
+        Draft / water depth [-] (0 = deep).
+
+    Returns
+    -------
+    tuple of 7 floats or (n,) arrays
+        e/π, r L/U0, u/U0, v/U0, δ/δ_max, d/h, n/n0 [-].
+    """
+    return (heading_error(x, target) / math.pi, x[R] * (core.L / core.U0), x[U] / core.U0, x[V] / core.U0,
+            x[DELTA] / core.delta_max, d_over_h, x[NPROP] / core.n0)
+
+
+def reward(x, target, a, a_prev, task):
+    """−|e|/π − c |a − a_prev|² per step [-].
+
+    Parameters
+    ----------
+    x : sequence of 8 floats, or numpy.ndarray (8, n)
+        State components after the step [SI, rad].
+    target : float or numpy.ndarray (n,)
+        Target headings [rad].
+    a, a_prev : action components (sequence of k floats, or (k, n) arrays)
+        This step's and the previous step's actions [-].
+    task : HeadingTask
+        ``action_cost`` c.
+
+    Returns
+    -------
+    float or numpy.ndarray (n,)
+        In [−1 − 4c k, 0]; 0 only on target with a steady action.
+    """
+    return -abs(heading_error(x, target)) / math.pi - task.action_cost * action_change_cost(a, a_prev)
+
+
+def terminated(x):
+    """No termination (a continuing task): False (or n False) for state components x."""
+    psi = x[PSI]
+    return False if isinstance(psi, float) else np.zeros(np.shape(psi), bool)
+
+
+def info(x, target, d_over_h, factors):
+    """The task's ``info`` entries.
+
+    Parameters
+    ----------
+    x : sequence of 8 floats, or numpy.ndarray (8, n)
+        State components.
+    target, d_over_h : float or numpy.ndarray (n,)
+        Target headings [rad]; draft / water depth [-].
+    factors : sequence of 3 floats, or numpy.ndarray (3, n)
+        k11, k22, k66 [-] used by the model at that depth (components).
+
+    Returns
+    -------
+    dict
+        h_over_d (inf in deep water), k11, k22, k66 [-], target_heading, heading_error [rad].
+    """
+    return {"h_over_d": h_over_d_of(d_over_h), "k11": factors[0], "k22": factors[1], "k66": factors[2],
+            "target_heading": target, "heading_error": heading_error(x, target)}
