@@ -193,7 +193,8 @@ class HeadingControlEnv(ShipEnv):
         psi0, d_over_h, target = (float(v[0]) for v in heading_task.draw_episodes(self.np_random, 1, self.task))
         if "h_over_d" in opts:
             d_over_h = d_over_h_of(check_range("options['h_over_d']", opts["h_over_d"],
-                                               self.task.h_over_d_range[0], None, allow_inf=True))
+                                               self.task.h_over_d_range[0], None, allow_inf=True),
+                                   "options['h_over_d']")
         if "target_heading" in opts:
             target = wrap(check_range("options['target_heading']", opts["target_heading"]))
         self.d_over_h, self.target = d_over_h, target

@@ -20,6 +20,7 @@ import warnings
 
 import numpy as np
 
+from maneuver import depth as _depth
 from maneuver.state import NPROP, NU, NX, P_D_OVER_H
 from shallowmass.errors import InputError, check_range
 
@@ -28,22 +29,20 @@ __all__ = ["ShipCore", "get_core", "Evaluator", "default_substeps", "cse_functio
 
 
 # -- the depth coordinate ----------------------------------------------------------
-# The model's depth parameter is p = [d/h] (maneuver.state.P_D_OVER_H; 0 = deep water).
-# The environments keep d/h and convert to h/d (info, user-facing ranges) only here.
-def d_over_h_of(h_over_d):
-    """Draft / water depth d/h [-] (0 in deep water) of h/d [-] (inf in deep water).
+# The model's depth parameter is p = [d/h] (maneuver.state.P_D_OVER_H; 0 = deep water),
+# the one depth coordinate of maneuver.depth. The environments keep d/h and convert to
+# h/d (info, user-facing ranges) only through these two functions and ShipCore.set_depth.
+def d_over_h_of(h_over_d, name="h_over_d"):
+    """Draft / water depth d/h [-] (0.0 in deep water) of a checked h/d [-] (inf: deep).
 
-    Parameters
-    ----------
-    h_over_d : float or array_like
-        Water depth / draft [-], > 0; ``inf`` for deep water.
+    :func:`maneuver.depth.d_over_h`.
 
-    Returns
-    -------
-    float or numpy.ndarray
-        1/h_over_d, exactly 0 where h_over_d is infinite.
+    Raises
+    ------
+    InputError
+        h/d ≤ 1 or NaN (the message names ``name``).
     """
-    return 1.0 / np.asarray(h_over_d, float) if np.ndim(h_over_d) else 1.0 / float(h_over_d)
+    return _depth.d_over_h(h_over_d, name)
 
 
 def h_over_d_of(d_over_h):
@@ -51,20 +50,19 @@ def h_over_d_of(d_over_h):
 
     Parameters
     ----------
-    d_over_h : float or array_like
+    d_over_h : float or numpy.ndarray
         Draft / water depth [-], in [0, 1); 0 for deep water.
 
     Returns
     -------
     float or numpy.ndarray
-        1/d_over_h, ``inf`` where d_over_h is 0.
+        1/d_over_h, ``inf`` where d_over_h is 0 (:func:`maneuver.depth.h_over_d_of`
+        for one value, elementwise for an array).
     """
-    if isinstance(d_over_h, (float, int)) or np.ndim(d_over_h) == 0:
-        d = float(d_over_h)
-        return math.inf if d == 0.0 else 1.0 / d
-    d = np.asarray(d_over_h, float)
-    with np.errstate(divide="ignore"):
-        return 1.0 / d
+    if isinstance(d_over_h, np.ndarray) and d_over_h.ndim:
+        with np.errstate(divide="ignore"):
+            return 1.0 / d_over_h
+    return _depth.h_over_d_of(float(d_over_h))
 
 
 class Evaluator:
@@ -150,12 +148,9 @@ class ShipCore:
         self.dt = dt_nd * self.L / self.U0
         self.substeps = default_substeps(s, self.dt) if substeps is None else int(substeps)
         self.np = int(self.model.parameters(math.inf).size)
-        from maneuver import inertia as _inertia
-
-        src = getattr(self.model, "inertia_source", None)
-        # h_min: the k table's end (hard: no depth below it reaches the model);
-        # h_valid: the model's validity (table and correction set), continued below
-        self.h_min = _inertia.h_over_d_min(src) if src is not None else 1.0
+        # h_min: the k table's end with the C_b shift (hard: no depth below it reaches the
+        # model); h_valid: the model's validity (table and correction set), continued below
+        self.h_min = self.model.table_h_over_d_min
         # the validity range does not depend on extrapolate: no second model is needed
         self.h_valid = max(self.h_min, self.model.h_over_d_min)
         self._compiled = {}
