@@ -45,6 +45,14 @@ DOCUMENTED_MODULES = (
     "shallowmass._threads",
     "shallowmass._lazy",
     "shallowmass.cli",
+    "shallowmass.green",
+    "shallowmass.green.interface",
+    "shallowmass.green.fast",
+    "shallowmass.green.series",
+    "shallowmass.green.integrals",
+    "shallowmass.green.images",
+    "shallowmass.green.kernels",
+    "shallowmass.bem.regular",
 )
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]

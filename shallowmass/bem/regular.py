@@ -101,7 +101,7 @@ def green_table(green, h, rmax, per_h):
     Returns
     -------
     numpy.ndarray
-        (nR, nZ, 3) C-contiguous table.
+        (nR, nZ, 3) C-contiguous table of F [1/m], F_R [1/m²], F_Z [1/m²].
 
     Raises
     ------
@@ -148,7 +148,7 @@ def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym,
     qpts, qwts : numpy.ndarray
         (N, q, 3) quadrature points [m] and (N, q) weights [m²] of the panel rule.
     normals : numpy.ndarray
-        (N, 3) unit normals into the fluid.
+        (N, 3) unit normals into the fluid [-].
     transforms : numpy.ndarray
         (4·nsym, 4) rows (s_x, s_y, s_z, o_z [m]) of the image maps, ordered
         (symmetry image, family).

@@ -6,10 +6,22 @@ from .interface import GreenFunction, source_term
 
 
 def solid_harmonics(R, Z, kmax):
-    """Phi_k = rho^k P_k(Z/rho) and dPhi_k/dR for k = 0..kmax (arrays, lists).
+    """Solid harmonics Φ_k = ρ^k P_k(Z/ρ) and ∂Φ_k/∂R for k = 0..kmax.
 
-    Legendre recurrence (k+1) Phi_{k+1} = (2k+1) Z Phi_k - k rho^2 Phi_{k-1}; the
-    polynomials are harmonic, dPhi_k/dZ = k Phi_{k-1}.
+    Legendre recurrence (k+1) Φ_{k+1} = (2k+1) Z Φ_k − k ρ² Φ_{k−1}; the polynomials
+    are harmonic, ∂Φ_k/∂Z = k Φ_{k−1}.
+
+    Parameters
+    ----------
+    R, Z : numpy.ndarray
+        Horizontal distance [m] and vertical argument [m], one shape.
+    kmax : int
+        Highest order.
+
+    Returns
+    -------
+    P, D : list of numpy.ndarray
+        Φ_0..Φ_kmax [m^k] and ∂Φ_k/∂R [m^(k−1)].
     """
     rho2 = R * R + Z * Z
     P = [np.ones_like(R), Z.copy()]
@@ -21,9 +33,12 @@ def solid_harmonics(R, Z, kmax):
 
 
 class Representation(GreenFunction):
-    """Template of the shipped representations: :meth:`regular` checks the points and
-    calls ``_regular(R, Z)`` (float arrays of one shape, already checked), which each
-    representation implements. R [m] >= 0, Z [m]; results in [1/m], [1/m^2]."""
+    """Template of the shipped representations (a :class:`GreenFunction`).
+
+    :meth:`regular` checks the points and calls ``_regular(R, Z)`` (float arrays of one
+    shape, already checked), which each representation implements. R [m] ≥ 0, Z [m];
+    results in [1/m], [1/m²].
+    """
 
     def _points(self, R, Z):
         return self.points(R, Z)
@@ -31,18 +46,48 @@ class Representation(GreenFunction):
     _source_term = staticmethod(source_term)
 
     def evaluate(self, R, Z):
+        """The full f(R, Z; h) = F + 1/√(R² + Z²) and its gradient.
+
+        Parameters
+        ----------
+        R, Z : array_like
+            Horizontal distance [m] (≥ 0) and vertical argument [m], broadcast together.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (f [1/m], f_R [1/m²], f_Z [1/m²]).
+
+        Raises
+        ------
+        InputError
+            For points outside the domain or at the source point R = Z = 0.
+        """
         R, Z = self.points(R, Z)
         s, sr, sz = source_term(R, Z)
         F, Fr, Fz = self._regular(R, Z)
         return F + s, Fr + sr, Fz + sz
 
-    evaluate.__doc__ = GreenFunction.evaluate.__doc__
-
     def regular(self, R, Z):
+        """Regular part F = f − 1/√(R² + Z²) and its gradient.
+
+        Parameters
+        ----------
+        R, Z : array_like
+            Horizontal distance [m] (≥ 0) and vertical argument [m], broadcast together.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (F [1/m], F_R [1/m²], F_Z [1/m²]).
+
+        Raises
+        ------
+        InputError
+            For points outside the representation's domain.
+        """
         R, Z = self.points(R, Z)
         return self._regular(R, Z)
-
-    regular.__doc__ = GreenFunction.regular.__doc__
 
     def _regular(self, R, Z):  # pragma: no cover - abstract
         raise NotImplementedError

@@ -5,7 +5,23 @@ from ..errors import InputError, check_range
 
 
 def check_depth(h):
-    """Water depth h [m]: finite and > 0. Returns float(h)."""
+    """Check a water depth.
+
+    Parameters
+    ----------
+    h : float
+        Water depth [m], finite and > 0.
+
+    Returns
+    -------
+    float
+        h [m].
+
+    Raises
+    ------
+    InputError
+        Naming h, its value and the valid range.
+    """
     return check_range("h", h, 0.0, None, lo_open=True)
 
 
@@ -23,7 +39,28 @@ def _check_array(name, a, lo, hi):
 
 
 def check_points(R, Z, h=None, z_limit=None):
-    """Broadcast R [m] (>= 0) and Z [m] (|Z| <= z_limit * h when given) to float arrays."""
+    """Broadcast R and Z to float arrays and check them.
+
+    Parameters
+    ----------
+    R, Z : array_like
+        Horizontal distance [m] (≥ 0) and vertical argument [m], finite.
+    h : float, optional
+        Water depth [m] (needed with ``z_limit``).
+    z_limit : float, optional
+        Largest |Z|/h [-] (None: any finite Z); a few ulps of slack for grids that
+        reach it by rounding.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (R [m], Z [m]) of one shape.
+
+    Raises
+    ------
+    InputError
+        Naming R or Z, the first offending value and the valid range.
+    """
     try:
         R, Z = np.broadcast_arrays(np.asarray(R, dtype=float), np.asarray(Z, dtype=float))
     except ValueError as exc:

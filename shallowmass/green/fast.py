@@ -4,18 +4,28 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._base import Representation
-from ._validate import check_depth
+from ._validate import check_depth, check_points
 from .kernels import _f_regular_loop
 
 
 @dataclass(frozen=True)
 class FastGreen(Representation):
-    """f(R, Z; h) from :func:`shallowmass.green.kernels.f_regular` (images with a
-    Hurwitz-zeta tail for R < 3h, modal K0 sum beyond; docs/green.md).
+    """Production representation: the numba kernel :func:`~shallowmass.green.kernels.f_regular`.
 
-    h [m] > 0. ``evaluate`` takes any finite Z [m] (reduced by the period 4h);
-    ``regular`` is the kernel's f - 1/sqrt(R^2+Z^2), for |Z| <= 3h.
-    Accuracy 1e-10 relative to max(|f|, 1/h), measured ~1e-15 (tests/test_green.py).
+    Images with a Hurwitz-zeta tail for R < 4h, the modal K0 sum beyond (docs/green.md).
+    ``evaluate`` takes any finite Z (reduced by the period 4h); ``regular`` is the
+    kernel's f − 1/√(R² + Z²), for |Z| ≤ 3h. Accuracy 1e-10 relative to
+    max(|f|, 1/h), measured ~1e-15 (tests/test_green.py).
+
+    Parameters
+    ----------
+    h : float
+        Water depth [m], > 0 and finite.
+
+    Raises
+    ------
+    InputError
+        For h ≤ 0, NaN or inf.
     """
 
     h: float
@@ -36,8 +46,24 @@ class FastGreen(Representation):
         return self._kernel(R, Z)
 
     def evaluate(self, R, Z):
-        from ._validate import check_points
+        """The full f(R, Z; h) and its gradient, for any finite Z (period 4h).
 
+        Parameters
+        ----------
+        R, Z : array_like
+            Horizontal distance [m] (≥ 0) and vertical argument [m], broadcast
+            together; not at a source (R = 0, Z = 4nh).
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (f [1/m], f_R [1/m²], f_Z [1/m²]).
+
+        Raises
+        ------
+        InputError
+            For R < 0, non-finite values or a source point.
+        """
         R, Z = check_points(R, Z)
         period = 4.0 * self.h
         Zr = Z - period * np.round(Z / period)  # f has period 4h in Z

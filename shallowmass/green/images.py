@@ -16,8 +16,22 @@ from ..errors import InputError, check_range
 
 @dataclass(frozen=True)
 class GreenPair:
-    """Values [1/m] and gradients with respect to the field point [1/m^2] (last axis
-    x, y, z) of G+ and G-, with the two limits as properties."""
+    """G⁺ and G⁻ with their gradients, and the two frequency limits as properties.
+
+    Parameters
+    ----------
+    plus, minus : numpy.ndarray
+        G⁺ and G⁻ [1/m] at the broadcast shape of the points.
+    grad_plus, grad_minus : numpy.ndarray
+        Their gradients with respect to the field point [1/m²], last axis (x, y, z).
+
+    Attributes
+    ----------
+    zero, infinite : numpy.ndarray
+        G₀ = G⁺ − G⁻ (K = 0) and G_∞ = G⁺ + G⁻ (K = ∞) [1/m].
+    grad_zero, grad_infinite : numpy.ndarray
+        Their gradients [1/m²].
+    """
 
     plus: np.ndarray
     minus: np.ndarray
@@ -36,10 +50,12 @@ class GreenPair:
 
     @property
     def grad_zero(self):
+        """Gradient of G_0 with respect to the field point [1/m²]."""
         return self.grad_plus - self.grad_minus
 
     @property
     def grad_infinite(self):
+        """Gradient of G_inf with respect to the field point [1/m²]."""
         return self.grad_plus + self.grad_minus
 
 
@@ -58,16 +74,38 @@ def _representation(rep, h):
         if key not in names:
             raise InputError(f"rep = {rep!r} is not one of {sorted(names)} or a representation object")
         return names[key](h)
+    if not callable(getattr(rep, "evaluate", None)):
+        raise InputError(f"rep = {rep!r} is not valid; expected a name or a shallowmass.green.GreenFunction")
     if getattr(rep, "h", None) != h:
-        raise InputError(f"representation depth {getattr(rep, 'h', None)!r} m differs from h = {h:g} m")
+        raise InputError(f"rep = {rep!r}: representation depth {getattr(rep, 'h', None)!r} m differs "
+                         f"from h = {h:g} m")
     return rep
 
 
 def green_pm(field_xyz, source_xyz, h, rep=None):
-    """G+ and G- for field points P and sources Q (arrays (..., 3) [m], broadcast).
+    """G⁺ and G⁻ (paper 2.10-2.15) for field points P and sources Q.
 
-    h [m] > 0 or inf; 0 <= z <= h for both points. rep: a representation object of
-    depth h, or "fast" (default), "series", "integral", "wrong". Returns GreenPair.
+    Parameters
+    ----------
+    field_xyz, source_xyz : array_like
+        Points (..., 3) [m] (x, y, z; z down), broadcast together; 0 ≤ z ≤ h.
+    h : float
+        Water depth [m], > 0 or inf.
+    rep : str or GreenFunction, optional
+        "fast" (default, :class:`FastGreen`), "series", "integral", "wrong", or a
+        representation object of depth h (any :class:`~shallowmass.green.GreenFunction`).
+        In deep water only the deep-water representation ("deep" or None).
+
+    Returns
+    -------
+    GreenPair
+        G⁺, G⁻ [1/m] and their gradients [1/m²] with respect to the field point.
+
+    Raises
+    ------
+    InputError
+        For h ≤ 0 or NaN, points without a last axis of 3, non-finite points, z outside
+        [0, h], an unknown ``rep`` or one of another depth.
     """
     h = check_range("h", h, 0.0, None, lo_open=True, allow_inf=True)
     P = np.asarray(field_xyz, dtype=float)

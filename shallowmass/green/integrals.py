@@ -36,6 +36,16 @@ class InfiniteIntegral(Representation):
 
     w = e^{-4ht}/(1 - e^{-4ht}): an integrand that is finite at t = 0 and decays
     like e^{-4ht}, integrated adaptively (quad_vec, tolerance 1e-13).
+
+    Parameters
+    ----------
+    h : float
+        Water depth [m], > 0 and finite.
+
+    Raises
+    ------
+    InputError
+        For h ≤ 0, NaN or inf; at |Z| > 4h or a source (R = 0, Z = 0 or |Z| = 4h).
     """
 
     h: float
@@ -88,6 +98,16 @@ class FiniteIntegralWrong(Representation):
     h [m] > 0, R > 0 [m] (at R = 0 the integrand is sec(th): divergent), any Z [m].
     f2 - f depends on R only (so f2_Z = f_Z, and the error cancels in G_inf but
     doubles in G_0); see docs/green.md. The solver never uses it.
+
+    Parameters
+    ----------
+    h : float
+        Water depth [m], > 0 and finite.
+
+    Raises
+    ------
+    InputError
+        For h ≤ 0, NaN or inf; at R ≤ 0.
     """
 
     h: float
@@ -96,6 +116,23 @@ class FiniteIntegralWrong(Representation):
         object.__setattr__(self, "h", check_depth(self.h))
 
     def evaluate(self, R, Z):
+        """The wrong f₂(R, Z) of (2.24) and its gradient, by quadrature.
+
+        Parameters
+        ----------
+        R, Z : array_like
+            Horizontal distance [m] (> 0) and vertical argument [m], broadcast together.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (f₂ [1/m], ∂f₂/∂R [1/m²], ∂f₂/∂Z [1/m²]).
+
+        Raises
+        ------
+        InputError
+            At R ≤ 0, where (2.24) diverges.
+        """
         R, Z = self._points(R, Z)
         if np.any(R <= 0.0):
             raise InputError("FiniteIntegralWrong needs R > 0 m: (2.24) diverges at R = 0")
@@ -128,6 +165,18 @@ class FiniteIntegralWrong(Representation):
         return pre * I + np.log(2.0) / (2.0 * h), pre * Ir, pre * Iz
 
     def regular(self, R, Z):
+        """f₂ − 1/√(R² + Z²) and its gradient (R > 0).
+
+        Parameters
+        ----------
+        R, Z : array_like
+            Horizontal distance [m] (> 0) and vertical argument [m], broadcast together.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (F₂ [1/m], ∂F₂/∂R [1/m²], ∂F₂/∂Z [1/m²]).
+        """
         f, fr, fz = self.evaluate(R, Z)
         R, Z = self._points(R, Z)
         s, sr, sz = self._source_term(R, Z)

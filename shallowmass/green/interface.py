@@ -138,7 +138,7 @@ class GreenFunction(abc.ABC):
         Returns
         -------
         tuple of numpy.ndarray
-            (R, Z) as float arrays of one shape.
+            (R [m], Z [m]) as float arrays of one shape.
 
         Raises
         ------
@@ -217,7 +217,7 @@ def check_regular_output(green, out, shape, where):
     Returns
     -------
     tuple of numpy.ndarray
-        (F, F_R, F_Z) broadcast to ``shape``.
+        (F [1/m], F_R [1/m²], F_Z [1/m²]) broadcast to ``shape``.
 
     Raises
     ------

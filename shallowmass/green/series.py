@@ -28,6 +28,16 @@ class ImageSeries(Representation):
     (2/(4nh)) sum_{k even >= 2} rho^k P_k(Z/rho) / (4nh)^k, and sum_{n > N} of
     (4nh)^-(k+1) is a Hurwitz zeta value. Converged to ~1e-15 relative (checked
     against brute-force sums in tests/test_green.py). Any finite Z is allowed.
+
+    Parameters
+    ----------
+    h : float
+        Water depth [m], > 0 and finite.
+
+    Raises
+    ------
+    InputError
+        For h ≤ 0, NaN or inf; ``regular`` at an image point (R = 0, Z = ±4nh, n ≠ 0).
     """
 
     h: float
@@ -36,6 +46,18 @@ class ImageSeries(Representation):
         object.__setattr__(self, "h", check_depth(self.h))
 
     def images_needed(self, R, Z):
+        """Number N of image pairs summed explicitly for these points (≥ MIN_IMAGES).
+
+        Parameters
+        ----------
+        R, Z : numpy.ndarray
+            Horizontal distance [m] and vertical argument [m].
+
+        Returns
+        -------
+        int
+            N with ρ_max ≤ 4h(N + 1)·TAIL_RATIO, so that the analytic tail converges.
+        """
         rho_max = float(np.max(np.hypot(R, Z), initial=0.0))
         return max(MIN_IMAGES, int(np.ceil(rho_max / (4.0 * self.h * TAIL_RATIO))))
 
@@ -73,6 +95,20 @@ class ModalSeries(Representation):
 
     with scipy.special.k0/k1 (an independent check of the kernel's Bessel fits).
     Terms are summed until e^{-2 pi m R/L} < 1e-17, so it is slow for R << h.
+
+    Parameters
+    ----------
+    h : float
+        Water depth [m], > 0 and finite.
+    max_terms : int
+        Largest number of modal terms; the smallest usable R is then
+        40 L / (2π max_terms) [m].
+
+    Raises
+    ------
+    InputError
+        For h ≤ 0, NaN or inf; ``evaluate``/``regular`` at R = 0 or at an R that needs
+        more than ``max_terms`` terms.
     """
 
     h: float
@@ -82,6 +118,23 @@ class ModalSeries(Representation):
         object.__setattr__(self, "h", check_depth(self.h))
 
     def evaluate(self, R, Z):
+        """The full f(R, Z; h) and its gradient by the modal sum.
+
+        Parameters
+        ----------
+        R, Z : array_like
+            Horizontal distance [m] (> 0) and vertical argument [m], broadcast together.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (f [1/m], f_R [1/m²], f_Z [1/m²]).
+
+        Raises
+        ------
+        InputError
+            At R = 0 (ln R diverges) or when more than ``max_terms`` terms are needed.
+        """
         R, Z = self._points(R, Z)
         if np.any(R == 0.0):
             raise InputError("ModalSeries needs R > 0 (ln R diverges); use ImageSeries at R = 0")
@@ -103,6 +156,23 @@ class ModalSeries(Representation):
         return f, fr, fz
 
     def regular(self, R, Z):
+        """Regular part f − 1/√(R² + Z²) and its gradient (R > 0).
+
+        Parameters
+        ----------
+        R, Z : array_like
+            Horizontal distance [m] (> 0) and vertical argument [m], broadcast together.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (F [1/m], F_R [1/m²], F_Z [1/m²]).
+
+        Raises
+        ------
+        InputError
+            As :meth:`evaluate`, and at R = Z = 0.
+        """
         f, fr, fz = self.evaluate(R, Z)
         R, Z = self._points(R, Z)
         s, sr, sz = self._source_term(R, Z)
@@ -111,7 +181,18 @@ class ModalSeries(Representation):
 
 @dataclass(frozen=True)
 class DeepGreen(Representation):
-    """Deep water (h = infinity): f = 1/sqrt(R^2 + Z^2) [1/m], regular part 0."""
+    """Deep water (h = infinity): f = 1/√(R² + Z²) [1/m], regular part 0.
+
+    Parameters
+    ----------
+    h : float
+        Water depth [m]: only ``inf`` (the default).
+
+    Raises
+    ------
+    InputError
+        For any finite h (use FastGreen(h)).
+    """
 
     h: float = float("inf")
 
