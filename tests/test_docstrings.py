@@ -45,7 +45,6 @@ DOCUMENTED_MODULES = (
     "shallowmass._threads",
     "shallowmass._lazy",
     "shallowmass.cli",
-    "shallowmass.green",
     "shallowmass.green.interface",
     "shallowmass.green.fast",
     "shallowmass.green.series",
