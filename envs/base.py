@@ -61,8 +61,16 @@ class _Stepping(RebindOnUnpickle):
 
     Subclasses bind ``self._x`` (state, (..., 8)), ``self._u`` (commands, (..., 2)) and
     ``self._xn`` (next state) to ``self._eval``'s buffers and set ``self.core``
-    (:class:`envs.ship_model.ShipCore`) and ``self.propeller_control``.
+    (:class:`envs.ship_model.ShipCore`), ``self.propeller_control`` and ``self.task``
+    (the task's parameters, a frozen dataclass of :mod:`envs.tasks`), whose fields read
+    as attributes of the environment (``env.action_cost`` is ``env.task.action_cost``).
     """
+
+    def __getattr__(self, name):  # only for names not found the ordinary way
+        task = self.__dict__.get("task")
+        if task is not None and name in task.__dataclass_fields__:
+            return getattr(task, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def _advance(self, a):
         """Command the action components ``a`` [-], step the model over dt.
@@ -107,6 +115,58 @@ class ShipEnv(_Stepping, gym.Env):
     def state(self):
         """Model state [u, v_m, r, x0, y0, psi, delta, n_prop] (copy) [SI, rad]."""
         return self._x.copy()
+
+    def reset(self, *, seed=None, options=None):
+        """Start an episode (the environment card, "Starting State", says what is drawn).
+
+        Parameters
+        ----------
+        seed : int or None
+            Seeds the environment's generator (``super().reset(seed=seed)``); every draw
+            of the episode comes from it.
+        options : dict or None
+            The environment's reset options (its card); unknown names are refused.
+
+        Returns
+        -------
+        obs : numpy.ndarray, float32
+            The first observation (the card's "Observation Space").
+        info : dict
+            The card's "Info".
+
+        Raises
+        ------
+        InputError
+            An unknown option or an option value outside its range.
+        """
+        super().reset(seed=seed)  # subclasses draw the episode after this
+
+    def step(self, action):
+        """One step of dt [s]: the model's RK4 substeps at the depth under the ship.
+
+        Parameters
+        ----------
+        action : array_like, shape (k,)
+            Normalised commands in [−1, 1] (the card's "Action Space").
+
+        Returns
+        -------
+        obs : numpy.ndarray, float32
+        reward : float
+        terminated : bool
+            The card's "Episode End".
+        truncated : bool
+            Always False (the registered TimeLimit wrapper truncates).
+        info : dict
+
+        Raises
+        ------
+        StepBeforeReset
+            Before the first ``reset()`` (and, where the card says so, after termination).
+        InputError
+            A malformed or out-of-range action.
+        """
+        raise NotImplementedError
 
     def _new_episode(self):
         """Bookkeeping of a reset: clock, previous action, commands."""
@@ -209,11 +269,56 @@ class BatchedShipEnv(_Stepping, VectorEnv):
         self._time = np.zeros(n)
         self._needs_reset = np.zeros(n, bool)
 
-    def _reset_all(self, seed, options):
+    def reset(self, *, seed=None, options=None):
+        """Start new episodes in every sub-environment.
+
+        Parameters
+        ----------
+        seed : int or None
+            Seeds the batch's one generator; the episodes are drawn from it in
+            sub-environment order.
+        options : None
+            No reset options (the single environment takes them).
+
+        Returns
+        -------
+        obs : numpy.ndarray, float32, shape (num_envs, n_obs)
+        info : dict of arrays (num_envs,), with ``_key`` masks
+
+        Raises
+        ------
+        InputError
+            Any reset option.
+        """
         super().reset(seed=seed)
         if options:
             raise InputError(f"reset options {sorted(options)} are not supported by the batched environment")
         self._reset_envs(np.ones(self.num_envs, bool))
+        return self._obs(), self._info()
+
+    def step(self, actions):
+        """One step of dt [s] for every sub-environment (NEXT_STEP autoreset).
+
+        Parameters
+        ----------
+        actions : array_like, shape (num_envs, k)
+            Normalised commands in [−1, 1].
+
+        Returns
+        -------
+        obs : numpy.ndarray, float32, shape (num_envs, n_obs)
+        reward : numpy.ndarray, float64, shape (num_envs,)
+        terminated, truncated : numpy.ndarray of bool, shape (num_envs,)
+        info : dict of arrays (num_envs,), with ``_key`` masks
+            An ended episode's entries are reported in its last step, before the
+            autoreset.
+
+        Raises
+        ------
+        InputError
+            Malformed or out-of-range actions.
+        """
+        raise NotImplementedError
 
     def _start_step(self, actions):
         """The start of ``step()`` over the batch: check the actions, advance every ship.

@@ -164,12 +164,6 @@ class ChannelTransitEnv(ShipEnv):
         self._ended = False
         self._bind()
 
-    # the task's parameters, readable as before
-    ukc_min = property(lambda self: self.task.ukc_min)
-    min_h_over_d = property(lambda self: self.task.min_h_over_d)
-    max_h_over_d = property(lambda self: self.task.max_h_over_d)
-    length_in_ship_lengths = property(lambda self: self.task.length_in_ship_lengths)
-    action_cost = property(lambda self: self.task.action_cost)
 
     _BOUND = ("_geo", "_x", "_u", "_P", "_xn", "_g", "_used")  # remade by _bind
 
@@ -183,26 +177,6 @@ class ChannelTransitEnv(ShipEnv):
 
     # -- Gymnasium API ------------------------------------------------------
     def reset(self, *, seed=None, options=None):
-        """Start an episode in a new channel.
-
-        Parameters
-        ----------
-        seed : int or None
-            Seeds the environment's generator (``super().reset(seed=seed)``).
-        options : None or {}
-            No reset options.
-
-        Returns
-        -------
-        obs : numpy.ndarray, float32, shape (15,)
-        info : dict
-            See the class docstring.
-
-        Raises
-        ------
-        InputError
-            Any reset option.
-        """
         super().reset(seed=seed)
         check_options(options, ())
         P, x = channel_task.draw_episodes(self.np_random, 1, self.core, self.task)
@@ -233,30 +207,6 @@ class ChannelTransitEnv(ShipEnv):
         self._used[:] = self._geo.res[1]
 
     def step(self, action):
-        """One step of dt: the model's RK4 substeps at the depth under midship.
-
-        Parameters
-        ----------
-        action : array_like, shape (k,)
-            Normalised commands in [−1, 1] (see the class docstring).
-
-        Returns
-        -------
-        obs : numpy.ndarray, float32, shape (15,)
-        reward : float
-        terminated : bool
-            Arrived, grounded or left the channel (``info["event"]``).
-        truncated : bool
-            Always False (the TimeLimit wrapper truncates).
-        info : dict
-
-        Raises
-        ------
-        StepBeforeReset
-            Before the first ``reset()``, or after the episode terminated.
-        InputError
-            A malformed or out-of-range action.
-        """
         if self._ended:
             # After grounding the depth under the ship may be below the k table's range:
             # stepping on would feed the model a depth it has no value for.

@@ -155,11 +155,6 @@ class HeadingControlEnv(ShipEnv):
         self.target = 0.0
         self.time = 0.0
 
-    # the task's parameters, readable as before
-    h_over_d_range = property(lambda self: self.task.h_over_d_range)
-    deep_fraction = property(lambda self: self.task.deep_fraction)
-    target_change_range = property(lambda self: self.task.target_change_range)
-    action_cost = property(lambda self: self.task.action_cost)
 
     @property
     def h_over_d(self):
@@ -168,26 +163,6 @@ class HeadingControlEnv(ShipEnv):
 
     # -- Gymnasium API ------------------------------------------------------
     def reset(self, *, seed=None, options=None):
-        """Start an episode: draw (or take from ``options``) the depth and the target.
-
-        Parameters
-        ----------
-        seed : int or None
-            Seeds the environment's generator (``super().reset(seed=seed)``).
-        options : dict or None
-            ``h_over_d`` (float ≥ h_over_d_range[0], or inf) [-], ``target_heading`` [rad].
-
-        Returns
-        -------
-        obs : numpy.ndarray, float32, shape (7,)
-        info : dict
-            See the class docstring.
-
-        Raises
-        ------
-        InputError
-            An unknown option or an option value outside its range.
-        """
         super().reset(seed=seed)
         opts = check_options(options, ("h_over_d", "target_heading"))
         psi0, d_over_h, target = (float(v[0]) for v in heading_task.draw_episodes(self.np_random, 1, self.task))
@@ -209,30 +184,6 @@ class HeadingControlEnv(ShipEnv):
         return self._obs(), self._info()
 
     def step(self, action):
-        """One step of dt: the model's RK4 substeps at the episode's depth.
-
-        Parameters
-        ----------
-        action : array_like, shape (k,)
-            Normalised commands in [−1, 1] (see the class docstring).
-
-        Returns
-        -------
-        obs : numpy.ndarray, float32, shape (7,)
-        reward : float
-        terminated : bool
-            Always False (a continuing task).
-        truncated : bool
-            Always False (the TimeLimit wrapper truncates).
-        info : dict
-
-        Raises
-        ------
-        StepBeforeReset
-            Before the first ``reset()``.
-        InputError
-            A malformed or out-of-range action.
-        """
         a, x = self._start_step(action)
         reward = float(heading_task.reward(x, self.target, a, self._a_prev, self.task))
         self._end_step(a)

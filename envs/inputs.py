@@ -13,7 +13,7 @@ from gymnasium.error import ResetNeeded
 from shallowmass.errors import InputError, check_range
 
 __all__ = ["StepBeforeReset", "FIRST_RESET", "read_actions", "check_render_mode", "check_options",
-           "check_h_over_d_range", "check_heading_range"]
+           "check_range_pair"]
 
 #: Largest |a| accepted as it is: float32 round-off of an action clipped to ±1.
 ACTION_LIMIT = 1.000001
@@ -120,8 +120,19 @@ def check_options(options, allowed):
     return options
 
 
-def check_h_over_d_range(name, rng, table_min):
-    """A depth range (lo, hi) of water depth / draft h/d [-] with table_min ≤ lo ≤ hi < ∞.
+def check_range_pair(name, rng, lo, hi=None, unit="-"):
+    """A range (a, b) with lo ≤ a ≤ b (≤ hi), as floats.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name in error messages.
+    rng : pair of float
+        The range given.
+    lo, hi : float
+        Bounds of the valid range (``hi`` None: unbounded above).
+    unit : str
+        Unit shown in the message ("-" for ratios, "rad" for angles).
 
     Raises
     ------
@@ -129,24 +140,7 @@ def check_h_over_d_range(name, rng, table_min):
         ``rng`` is not a pair of numbers, or is outside that range.
     """
     try:
-        lo, hi = (float(v) for v in rng)
+        a, b = (float(v) for v in rng)
     except (TypeError, ValueError):
-        raise InputError(f"{name} must be a pair (lo, hi), got {rng!r}") from None
-    lo = check_range(f"{name}[0]", lo, table_min, None)
-    hi = check_range(f"{name}[1]", hi, lo, None)
-    return lo, hi
-
-
-def check_heading_range(name, rng):
-    """An angle range (lo, hi) [rad] with 0 ≤ lo ≤ hi ≤ π.
-
-    Raises
-    ------
-    InputError
-        ``rng`` is not a pair of numbers, or is outside that range.
-    """
-    try:
-        lo, hi = (float(v) for v in rng)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a pair (lo, hi) [rad], got {rng!r}") from None
-    return (check_range(f"{name}[0]", lo, 0.0, math.pi), check_range(f"{name}[1]", hi, lo, math.pi))
+        raise InputError(f"{name} must be a pair (lo, hi) [{unit}], got {rng!r}") from None
+    return check_range(f"{name}[0]", a, lo, hi), check_range(f"{name}[1]", b, a, hi)

@@ -82,10 +82,6 @@ class HeadingControlVectorEnv(BatchedShipEnv):
         self.factors = np.ones((n, 3))
         self._bind()
 
-    h_over_d_range = property(lambda self: self.task.h_over_d_range)
-    deep_fraction = property(lambda self: self.task.deep_fraction)
-    target_change_range = property(lambda self: self.task.target_change_range)
-    action_cost = property(lambda self: self.task.action_cost)
 
     @property
     def h_over_d(self):
@@ -100,24 +96,6 @@ class HeadingControlVectorEnv(BatchedShipEnv):
         self._x, self._u, self._p = self._eval.args
         self._xn = self._eval.res[0]
 
-    def reset(self, *, seed=None, options=None):
-        """Start new episodes in every sub-environment.
-
-        Parameters
-        ----------
-        seed : int or None
-            Seeds the batch's one generator.
-        options : None
-            No reset options (use the single environment to fix depth or target).
-
-        Returns
-        -------
-        obs : numpy.ndarray, float32, shape (num_envs, 7)
-        info : dict of arrays
-        """
-        self._reset_all(seed, options)
-        return self._obs(), self._info()
-
     def _reset_envs(self, mask):
         psi0, d_over_h, target = heading_task.draw_episodes(self.np_random, int(mask.sum()), self.task)
         self._x[mask] = self.core.x_init
@@ -129,18 +107,6 @@ class HeadingControlVectorEnv(BatchedShipEnv):
         self._reset_common(mask)
 
     def step(self, actions):
-        """One step of dt for every sub-environment (NEXT_STEP autoreset).
-
-        Parameters
-        ----------
-        actions : array_like, shape (num_envs, k)
-            Normalised commands in [−1, 1].
-
-        Returns
-        -------
-        obs, reward, terminated, truncated, info
-            Batched: (num_envs, 7) float32, (num_envs,) float64, bool, bool; dict of arrays.
-        """
         a, reset_mask, x = self._start_step(actions)
         reward = heading_task.reward(x, self.target, a.T, self._a_prev.T, self.task)
         terminated = heading_task.terminated(x)
@@ -192,11 +158,6 @@ class ChannelTransitVectorEnv(BatchedShipEnv):
             length_in_ship_lengths=length_in_ship_lengths, action_cost=action_cost).checked_against(core.h_min)
         self._bind()
 
-    ukc_min = property(lambda self: self.task.ukc_min)
-    min_h_over_d = property(lambda self: self.task.min_h_over_d)
-    max_h_over_d = property(lambda self: self.task.max_h_over_d)
-    length_in_ship_lengths = property(lambda self: self.task.length_in_ship_lengths)
-    action_cost = property(lambda self: self.task.action_cost)
 
     _BOUND = ("_geo", "_x", "_u", "_P", "_xn", "_g", "_used")  # remade by _bind
 
@@ -207,24 +168,6 @@ class ChannelTransitVectorEnv(BatchedShipEnv):
         self._eval = Evaluator(c.backend_function(step, self.backend).map(n), batched=True)
         self._x, self._u, self._P = self._eval.args
         self._xn, self._g, self._used = self._eval.res
-
-    def reset(self, *, seed=None, options=None):
-        """Start new episodes (new channels) in every sub-environment.
-
-        Parameters
-        ----------
-        seed : int or None
-            Seeds the batch's one generator.
-        options : None
-            No reset options.
-
-        Returns
-        -------
-        obs : numpy.ndarray, float32, shape (num_envs, 15)
-        info : dict of arrays
-        """
-        self._reset_all(seed, options)
-        return self._obs(), self._info(np.zeros(self.num_envs, int))
 
     def _reset_envs(self, mask):
         idx = np.flatnonzero(mask)
@@ -245,20 +188,6 @@ class ChannelTransitVectorEnv(BatchedShipEnv):
         return ChannelBathymetry.from_vector(self._P[int(i)], channel_task.STRUCTURE)
 
     def step(self, actions):
-        """One step of dt for every sub-environment (NEXT_STEP autoreset).
-
-        Parameters
-        ----------
-        actions : array_like, shape (num_envs, k)
-            Normalised commands in [−1, 1].
-
-        Returns
-        -------
-        obs, reward, terminated, truncated, info
-            Batched: (num_envs, 15) float32, (num_envs,) float64, bool, bool; dict of
-            arrays (``info["event"]`` of a sub-environment that ended is reported
-            before its autoreset).
-        """
         x0_before = self._x[:, X0].copy()
         a, reset_mask, x = self._start_step(actions)
         t, g, P = channel_task, self._g.T, self._P.T
@@ -272,5 +201,6 @@ class ChannelTransitVectorEnv(BatchedShipEnv):
     def _obs(self):
         return self._observe(channel_task.observation(self.core, self._x.T, self._g.T, self._P.T))
 
-    def _info(self, event):
+    def _info(self, event=None):
+        event = np.zeros(self.num_envs, int) if event is None else event  # reset: no event
         return self._infos(channel_task.info(self._g.T, self._used.T, event, self.core.h_valid))

@@ -17,7 +17,7 @@ import numpy as np
 from maneuver.state import DELTA, NPROP, PSI, R, U, V
 from shallowmass.errors import check_range
 
-from ..inputs import check_h_over_d_range, check_heading_range
+from ..inputs import check_range_pair
 from ..ship_model import h_over_d_of
 from . import action_change_cost, wrap
 
@@ -60,9 +60,10 @@ class HeadingTask:
 
     def __post_init__(self):
         set_ = object.__setattr__
-        set_(self, "h_over_d_range", check_h_over_d_range("h_over_d_range", self.h_over_d_range, 1.0))
+        set_(self, "h_over_d_range", check_range_pair("h_over_d_range", self.h_over_d_range, 1.0))
         set_(self, "deep_fraction", check_range("deep_fraction", self.deep_fraction, 0.0, 1.0))
-        set_(self, "target_change_range", check_heading_range("target_change_range", self.target_change_range))
+        set_(self, "target_change_range",
+             check_range_pair("target_change_range", self.target_change_range, 0.0, math.pi, "rad"))
         set_(self, "action_cost", check_range("action_cost", self.action_cost, 0.0, None))
 
     def checked_against(self, h_valid):
@@ -73,7 +74,7 @@ class HeadingTask:
         InputError
             ``h_over_d_range[0]`` < h_valid (the model has no valid value there).
         """
-        check_h_over_d_range("h_over_d_range", self.h_over_d_range, h_valid)
+        check_range_pair("h_over_d_range", self.h_over_d_range, h_valid)
         return self
 
 
