@@ -28,16 +28,9 @@ import math
 import numba as nb
 import numpy as np
 
+from .images import FAMILIES, FAMILY_WEIGHTS, image_transforms  # noqa: F401  (re-exported)
 from .panels import panel_influence
 from .. import _numbacache  # noqa: F401  (imported before the decorators: numba cache outside the package)
-
-#: Image families: (s_z, o_z / h) of the transform z → s_z z + o_z (source point image).
-FAMILIES = {"A": (1.0, 0.0), "B": (-1.0, 2.0), "C": (-1.0, 0.0), "D": (1.0, -2.0)}
-#: Weights c_f of the families in the positive kernel K = −G (paper 2.12, 2.13).
-FAMILY_WEIGHTS = {
-    "zero": {"A": 1.0, "B": 1.0, "C": 1.0, "D": 1.0},
-    "infinite": {"A": 1.0, "B": 1.0, "C": -1.0, "D": -1.0},
-}
 
 
 @nb.njit(cache=True)
@@ -135,22 +128,3 @@ def assemble_rankine(points, corners, normals, centroids, areas, diams, gpts, gw
                                        areas[j], diams[j], ident[t] and i == j, near, mid)
                 VS[t, i, j] = s
                 VD[t, i, j] = d
-
-
-def image_transforms(symmetry, families, h):
-    """Rows (s_x, s_y, s_z, o_z) and labels (sym_image, family) of all image maps.
-
-    symmetry : mesh symmetry tuple ⊂ ("y", "x"); families : subset of "ABCD"; h [m]
-    (ignored for families A and C)."""
-    sym_images = [(1.0, 1.0, (0, 0))]
-    if "y" in symmetry:
-        sym_images.append((1.0, -1.0, (0, 1)))
-    if "x" in symmetry:
-        sym_images += [(-sx, sy, (1, ky)) for sx, sy, (_, ky) in sym_images]
-    rows, labels = [], []
-    for sx, sy, key in sym_images:
-        for f in families:
-            sz, oz = FAMILIES[f]
-            rows.append((sx, sy, sz, oz * h if oz else 0.0))
-            labels.append((key, f))
-    return np.array(rows, dtype=float), labels

@@ -32,11 +32,7 @@ import numba as nb
 import numpy as np
 
 from .. import _numbacache  # noqa: F401  (imported before the decorators: numba cache outside the package)
-
-#: Exact integrals when |P − c| < NEAR_RATIO · diameter (c: panel centroid).
-NEAR_RATIO = 3.0
-#: 2×2 Gauss rule when NEAR_RATIO ≤ |P − c|/diameter < MID_RATIO, centroid rule beyond.
-MID_RATIO = 8.0
+from .images import MID_RATIO, NEAR_RATIO, flat_panels  # noqa: F401  (re-exported)
 
 _G = 1.0 / math.sqrt(3.0)
 
@@ -156,17 +152,3 @@ def panel_influence(px, py, pz, v, nx, ny, nz, cx, cy, cz, area, diam, in_plane,
         return panel_gauss(px, py, pz, v, nx, ny, nz)
     r = math.sqrt(r2)
     return area / r, area * (nx * dx + ny * dy + nz * dz) / (r2 * r)
-
-
-def flat_panels(mesh):
-    """Flat versions of the mesh panels: corners projected on the plane through the
-    centroid normal to the panel normal, as (corners (n, 4, 3), normals, centroids,
-    areas, diameters) float arrays. Collocation at the centroids then lies exactly on
-    its own flat panel (so the self solid angle is exactly the principal value 0)."""
-    c = np.array(mesh.corners, dtype=float)
-    n = np.array(mesh.normals, dtype=float)
-    g = np.array(mesh.centroids, dtype=float)
-    h = np.einsum("pkd,pd->pk", c - g[:, None, :], n)
-    flat = c - h[:, :, None] * n[:, None, :]
-    return (np.ascontiguousarray(flat), np.ascontiguousarray(n), np.ascontiguousarray(g),
-            np.array(mesh.areas, dtype=float), np.array(mesh.diameters, dtype=float))

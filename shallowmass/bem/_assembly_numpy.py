@@ -1,0 +1,427 @@
+"""numpy back end of the assembly: the influence matrices without numba.
+
+The same integrals, rules and outputs as the numba back end — the Rankine image-panel
+integrals of :func:`shallowmass.bem.assembly.assemble_rankine` (exact panel integral
+below NEAR_RATIO panel diameters, 2×2 Gauss below MID_RATIO, centroid rule beyond:
+:mod:`shallowmass.bem.panels`) and the smooth finite-depth part of
+:func:`shallowmass.bem.regular.regular_values` on its numba path (centroid rule with
+the reciprocity shortcut, cubic table lookup with the same stencil; or direct kernel
+calls) — vectorised over panel pairs in blocks of at most BLOCK pairs (memory bounded
+by ~20 temporaries of BLOCK doubles), looping only over image transforms, the four
+corners/edges of a panel and the small classes of pairs (near, mid).
+
+Why it exists: numba's import and its cache load cost ~1.7 s per process (measured,
+docs/bem.md "Assembly back ends"), more than the whole numpy assembly of a small mesh,
+and its first compile ~35 s. ``solve(backend="auto")`` — the command line — uses this
+module for one small solve; table sweeps keep numba (faster per pair). Results agree
+with the numba back end to rounding (~1e-13 relative: tests/test_bem_backend.py).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._kernel_numpy import build_table, f_regular
+
+#: Pairs per block (rows × columns of one vectorised step): 2^16 doubles = 512 kB per
+#: temporary, so a block's ~20 temporaries stay in the cache of one core.
+BLOCK = 1 << 16
+_G = 1.0 / math.sqrt(3.0)
+
+
+def _tri_solid_angle(ax, ay, az, bx, by, bz, cx, cy, cz):
+    """Signed solid angle of the triangles (a, b, c) seen from the origin (arrays), the
+    formula of Van Oosterom & Strackee (1983) as in panels._tri_solid_angle."""
+    la = np.sqrt(ax * ax + ay * ay + az * az)
+    lb = np.sqrt(bx * bx + by * by + bz * bz)
+    lc = np.sqrt(cx * cx + cy * cy + cz * cz)
+    trip = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx)
+    den = la * lb * lc + (ax * bx + ay * by + az * bz) * lc + (ax * cx + ay * cy + az * cz) * lb \
+        + (bx * cx + by * cy + bz * cz) * la
+    return -2.0 * np.arctan2(trip, den)
+
+
+def panel_exact(p, v, n, c, diam, in_plane):
+    """Exact source and dipole integrals of flat panels, one per field point.
+
+    Parameters
+    ----------
+    p : numpy.ndarray, shape (M, 3)
+        Field points P [m].
+    v : numpy.ndarray, shape (M, 4, 3)
+        Panel corners [m] (a triangle repeats its last corner).
+    n, c : numpy.ndarray, shape (M, 3)
+        Unit normals [-] and centroids [m] of the panels.
+    diam : numpy.ndarray, shape (M,)
+        Panel diameters [m].
+    in_plane : numpy.ndarray of bool, shape (M,)
+        P lies on the panel itself (self influence: D is the principal value 0).
+
+    Returns
+    -------
+    S : numpy.ndarray, shape (M,)
+        ∫ dS/|P − Q| [m].
+    D : numpy.ndarray, shape (M,)
+        ∫ ∂/∂n_Q (1/|P − Q|) dS, the signed solid angle [-].
+    """
+    px, py, pz = p[:, 0], p[:, 1], p[:, 2]
+    nx, ny, nz = n[:, 0], n[:, 1], n[:, 2]
+    z = np.where(in_plane, 0.0, nx * (px - c[:, 0]) + ny * (py - c[:, 1]) + nz * (pz - c[:, 2]))
+    src = np.zeros(len(p))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for k in range(4):
+            a = v[:, k]
+            b = v[:, (k + 1) % 4]
+            ex = b[:, 0] - a[:, 0]
+            ey = b[:, 1] - a[:, 1]
+            ez = b[:, 2] - a[:, 2]
+            s = np.sqrt(ex * ex + ey * ey + ez * ez)
+            mx = (ey * nz - ez * ny) / s
+            my = (ez * nx - ex * nz) / s
+            mz = (ex * ny - ey * nx) / s
+            dax = a[:, 0] - px
+            day = a[:, 1] - py
+            daz = a[:, 2] - pz
+            delta = mx * dax + my * day + mz * daz
+            ra = np.sqrt(dax * dax + day * day + daz * daz)
+            dbx = b[:, 0] - px
+            dby = b[:, 1] - py
+            dbz = b[:, 2] - pz
+            rb = np.sqrt(dbx * dbx + dby * dby + dbz * dbz)
+            den = ra + rb - s
+            # a repeated corner (s = 0) and P on the edge itself (δ = 0) add nothing
+            keep = (s != 0.0) & (den > 1e-14 * (ra + rb))
+            src += np.where(keep, delta * np.log((ra + rb + s) / den), 0.0)
+    d0 = v[:, 0] - p
+    d1 = v[:, 1] - p
+    d2 = v[:, 2] - p
+    d3 = v[:, 3] - p
+    om = _tri_solid_angle(d0[:, 0], d0[:, 1], d0[:, 2], d1[:, 0], d1[:, 1], d1[:, 2],
+                          d2[:, 0], d2[:, 1], d2[:, 2])
+    quad = ~np.all(v[:, 3] == v[:, 2], axis=1)
+    om = om + np.where(quad, _tri_solid_angle(d0[:, 0], d0[:, 1], d0[:, 2], d2[:, 0], d2[:, 1], d2[:, 2],
+                                              d3[:, 0], d3[:, 1], d3[:, 2]), 0.0)
+    # a point (numerically) in the plane of another panel lies outside it: Ω = 0
+    om = np.where((np.abs(z) < 1e-12 * diam) | in_plane, 0.0, om)
+    return np.where(in_plane, src, src - np.abs(z) * np.abs(om)), om
+
+
+def image_panels(corners, normals, centroids, gpts, transform):
+    """Images of the panels under one map (x, y, z) → (s_x x, s_y y, s_z z + o_z).
+
+    Parameters
+    ----------
+    corners : numpy.ndarray, shape (N, 4, 3)
+        Flat panel corners [m].
+    normals, centroids : numpy.ndarray, shape (N, 3)
+        Unit normals [-], centroids [m].
+    gpts : numpy.ndarray, shape (N, 4, 3)
+        2×2 Gauss points of the panels [m].
+    transform : sequence of 4 floats
+        (s_x, s_y, s_z, o_z [m]).
+
+    Returns
+    -------
+    corners, normals, centroids, gpts of the image panels (same shapes). An
+    orientation-reversing map reverses the corner order, so that the right-hand normal
+    of the image corners is the image of the normal (as assembly._transform_panel).
+    """
+    sx, sy, sz, oz = (float(x) for x in transform)
+    scale = np.array([sx, sy, sz])
+    shift = np.array([0.0, 0.0, oz])
+    ic = corners * scale + shift
+    if sx * sy * sz < 0.0:
+        ic = ic[:, ::-1]
+    return np.ascontiguousarray(ic), normals * scale, centroids * scale + shift, gpts * scale + shift
+
+
+def assemble_rankine(points, corners, normals, centroids, areas, diams, gpts, gwts, transforms,
+                     near, mid, VS, VD):
+    """Rankine parts of the image-panel integrals, one output column per transform.
+
+    Parameters
+    ----------
+    points : numpy.ndarray, shape (N, 3)
+        Collocation points [m] (centroids of the stored panels).
+    corners : numpy.ndarray, shape (N, 4, 3)
+        Flat panel corners [m].
+    normals, centroids : numpy.ndarray, shape (N, 3)
+        Unit normals [-] and centroids [m].
+    areas, diams : numpy.ndarray, shape (N,)
+        Panel areas [m²] and diameters [m].
+    gpts, gwts : numpy.ndarray, shapes (N, 4, 3) and (N, 4)
+        2×2 Gauss rule of each flat panel [m], [m²] (regular.quadrature_points "gauss4").
+    transforms : numpy.ndarray, shape (T, 4)
+        Image maps (s_x, s_y, s_z, o_z [m]).
+    near, mid : float
+        Distance/diameter ratios: exact integral below ``near``, 2×2 Gauss below
+        ``mid``, centroid rule beyond [-].
+    VS, VD : numpy.ndarray, shape (≥T, N, N)
+        Outputs, filled in [:T]: VS[t, i, j] = ∫ 1/|P_i − T_t Q| dS over panel j [m], VD
+        its normal derivative (solid angle) [-] — the layout of the numba back end.
+
+    Returns
+    -------
+    None
+    """
+    n = points.shape[0]
+    rows = max(1, BLOCK // max(n, 1))
+    lim2 = (mid * mid) * diams * diams
+    lim1 = (near * near) * diams * diams
+    for t, tr in enumerate(transforms):
+        ident = bool(tr[0] == 1.0 and tr[1] == 1.0 and tr[2] == 1.0 and tr[3] == 0.0)
+        ic, nrm, cen, igp = image_panels(corners, normals, centroids, gpts, tr)
+        # columns as contiguous 1-D arrays: the gathers below read small arrays
+        cx, cy, cz = (np.ascontiguousarray(cen[:, k]) for k in range(3))
+        nx, ny, nz = (np.ascontiguousarray(nrm[:, k]) for k in range(3))
+        gq = [[np.ascontiguousarray(igp[:, k, c]) for c in range(3)] for k in range(4)]
+        gw = [np.ascontiguousarray(gwts[:, k]) for k in range(4)]
+        VSt = VS[t].reshape(-1)
+        VDt = VD[t].reshape(-1)
+        for i0 in range(0, n, rows):
+            i1 = min(n, i0 + rows)
+            px, py, pz = points[i0:i1, 0, None], points[i0:i1, 1, None], points[i0:i1, 2, None]
+            dx = px - cx
+            dy = py - cy
+            dz = pz - cz
+            r2 = dx * dx + dy * dy + dz * dz
+            with np.errstate(divide="ignore", invalid="ignore"):
+                r = np.sqrt(r2)
+                VS[t, i0:i1] = areas / r
+                VD[t, i0:i1] = areas * (nx * dx + ny * dy + nz * dz) / (r2 * r)
+            close = np.flatnonzero(r2 < lim2)  # mid and near pairs of the block
+            if not close.size:
+                continue
+            ii, jj = np.divmod(close, n)
+            ii += i0
+            r2c = r2.reshape(-1)[close]
+            selfp = (ii == jj) if ident else np.zeros(close.size, bool)
+            gauss = (r2c >= lim1[jj]) & ~selfp
+            gi, gj = ii[gauss], jj[gauss]
+            if gi.size:
+                qx, qy, qz = points[gi, 0], points[gi, 1], points[gi, 2]
+                mx, my, mz = nx[gj], ny[gj], nz[gj]
+                s = np.zeros(gi.size)
+                d = np.zeros(gi.size)
+                for k in range(4):
+                    ex = qx - gq[k][0][gj]
+                    ey = qy - gq[k][1][gj]
+                    ez = qz - gq[k][2][gj]
+                    q2 = ex * ex + ey * ey + ez * ez
+                    qq = np.sqrt(q2)
+                    w = gw[k][gj]
+                    s += w / qq
+                    d += w * (mx * ex + my * ey + mz * ez) / (q2 * qq)
+                flat = gi * n + gj
+                VSt[flat] = s
+                VDt[flat] = d
+            exact = ~gauss
+            if exact.any():
+                ei, ej = ii[exact], jj[exact]
+                s, d = panel_exact(points[ei], ic[ej], nrm[ej], cen[ej], diams[ej], selfp[exact])
+                flat = ei * n + ej
+                VSt[flat] = s
+                VDt[flat] = d
+
+
+def _lagrange(x):
+    return (-(x - 1.0) * (x - 2.0) * (x - 3.0) / 6.0, x * (x - 2.0) * (x - 3.0) / 2.0,
+            -x * (x - 1.0) * (x - 3.0) / 2.0, x * (x - 1.0) * (x - 2.0) / 6.0)
+
+
+def _stencil(u, n):
+    """First nodes of the 4-point stencils around grid coordinates u ≥ 0 on n nodes
+    (off-centred at the edges) and their cubic Lagrange weights (_regular_numba._stencil)."""
+    i0 = np.clip(u.astype(np.int64) - 1, 0, n - 4)
+    return i0, _lagrange(u - i0)
+
+
+class _Table:
+    """The kernel table laid out for vectorised lookups: row a·(nZ − 3) + b holds the
+    4 × 4 × 3 stencil block tab[a:a+4, b:b+4, :] (component-major), so that one gather
+    fetches all values a lookup needs."""
+
+    def __init__(self, tab, step, h):
+        nr, nz, _ = tab.shape
+        self.nr, self.nz, self.step, self.h = nr, nz, step, h
+        self.stride = nz - 3
+        win = np.lib.stride_tricks.sliding_window_view(tab, (4, 4), axis=(0, 1))  # (nr-3, nz-3, 3, 4, 4)
+        self.rows = np.ascontiguousarray(win).reshape(-1, 48)
+
+    def z_stencil(self, Z):
+        return _stencil((Z + 2.0 * self.h) / self.step, self.nz)
+
+    def r_stencil(self, R):
+        return _stencil(R / self.step + 1.0, self.nr)
+
+    def lookup(self, ra, za):
+        """(F, F_R, F_Z) at the R stencils ``ra`` and Z stencils ``za`` (4×4 cubic Lagrange)."""
+        ia, wa = ra
+        ib, wb = za
+        g = self.rows.take(np.minimum(ia, self.nr - 4) * self.stride + ib, axis=0).reshape(-1, 3, 16)
+        w = np.einsum("pk,pl->pkl", np.stack(wa, axis=1), np.stack(wb, axis=1)).reshape(-1, 16)
+        out = np.einsum("pcq,pq->cp", g, w)
+        return out[0], out[1], out[2]
+
+
+def _regular_centroid(VS, VD, points, areas, normals, transforms, famsign, nsym, h, table):
+    """Centroid rule with reciprocity (regular_centroid_numba): each pair i ≤ j fills
+    (i, j) and (j, i); ``table`` a :class:`_Table` or None (direct kernel calls)."""
+    n = points.shape[0]
+    nfam = transforms.shape[0] // nsym
+    iu, ju = np.triu_indices(n)
+    px, py, pz = points[:, 0], points[:, 1], points[:, 2]
+    block = BLOCK // 4  # a lookup's (block, 48) gather: 6 MB
+    for b0 in range(0, iu.size, block):
+        i = iu[b0:b0 + block]
+        j = ju[b0:b0 + block]
+        off = i != j
+        io, jo = i[off], j[off]
+        Zs = [pz[i] - (transforms[f, 2] * pz[j] + transforms[f, 3]) for f in range(nfam)]
+        zst = [table.z_stencil(Z) for Z in Zs] if table is not None else None
+        nxj, nyj, nzj = normals[j, 0], normals[j, 1], normals[j, 2]
+        nxi, nyi, nzi = normals[i, 0], normals[i, 1], normals[i, 2]
+        for s in range(nsym):
+            t0 = s * nfam
+            sx, sy = transforms[t0, 0], transforms[t0, 1]
+            dx = px[i] - sx * px[j]
+            dy = py[i] - sy * py[j]
+            R = np.sqrt(dx * dx + dy * dy)
+            rst = table.r_stencil(R) if table is not None else None
+            pos = R > 0.0
+            Rsafe = np.where(pos, R, 1.0)
+            s0 = s1 = dij0 = dij1 = dji0 = dji1 = s0j = s1j = 0.0
+            for f in range(nfam):
+                sz = transforms[t0 + f, 2]
+                Z = Zs[f]
+                if table is not None:
+                    F, FR, FZ = table.lookup(rst, zst[f])
+                else:
+                    F, FR, FZ = f_regular(R, Z, h)
+                radial = np.where(pos, FR / Rsafe, 0.0)
+                c = famsign[f]
+                dn_ij = -radial * (dx * sx * nxj + dy * sy * nyj) - FZ * sz * nzj
+                s0 = s0 + F
+                s1 = s1 + c * F
+                dij0 = dij0 + dn_ij
+                dij1 = dij1 + c * dn_ij
+                if f == 3:
+                    # family D: the swapped pair has Z' = 4h − Z; f is even and 4h-periodic
+                    # but its n = 0 term is not (docs/bem.md)
+                    Zp = 4.0 * h - Z
+                    r2 = R * R + Z * Z
+                    rp2 = R * R + Zp * Zp
+                    with np.errstate(divide="ignore", invalid="ignore"):
+                        r3 = r2 * np.sqrt(r2)
+                        rp3 = rp2 * np.sqrt(rp2)
+                        Fs = F + 1.0 / np.sqrt(r2) - 1.0 / np.sqrt(rp2)
+                        FRs = FR - R / r3 + R / rp3
+                        FZs = -(FZ - Z / r3) + Zp / rp3
+                    radial_s = np.where(pos, FRs / Rsafe, 0.0)
+                    dn_ji = radial_s * (dx * nxi + dy * nyi) - FZs * nzi
+                    s0j = s0j + Fs
+                    s1j = s1j + c * Fs
+                else:
+                    dn_ji = radial * (dx * nxi + dy * nyi) + FZ * nzi
+                    s0j = s0j + F
+                    s1j = s1j + c * F
+                dji0 = dji0 + dn_ji
+                dji1 = dji1 + c * dn_ji
+            VS[2 * s, i, j] = areas[j] * s0
+            VS[2 * s + 1, i, j] = areas[j] * s1
+            VD[2 * s, i, j] = areas[j] * dij0
+            VD[2 * s + 1, i, j] = areas[j] * dij1
+            ai = areas[io]
+            VS[2 * s, jo, io] = ai * s0j[off]
+            VS[2 * s + 1, jo, io] = ai * s1j[off]
+            VD[2 * s, jo, io] = ai * dji0[off]
+            VD[2 * s + 1, jo, io] = ai * dji1[off]
+
+
+def _regular_general(VS, VD, points, qpts, qwts, normals, transforms, famsign, nsym, h):
+    """Any panel rule, direct kernel calls, no reciprocity (regular_general_numba)."""
+    n = points.shape[0]
+    nq = qpts.shape[1]
+    nfam = transforms.shape[0] // nsym
+    rows = max(1, BLOCK // max(n * nq, 1))
+    for i0 in range(0, n, rows):
+        p = points[i0:i0 + rows, None, None, :]  # (b, 1, 1, 3)
+        for s in range(nsym):
+            a0 = a1 = b0 = b1 = 0.0
+            for f in range(nfam):
+                sx, sy, sz, oz = transforms[s * nfam + f]
+                nimg = normals * np.array([sx, sy, sz])
+                dx = p[..., 0] - sx * qpts[None, :, :, 0]
+                dy = p[..., 1] - sy * qpts[None, :, :, 1]
+                Z = p[..., 2] - (sz * qpts[None, :, :, 2] + oz)
+                R = np.sqrt(dx * dx + dy * dy)
+                F, FR, FZ = f_regular(R, Z, h)
+                radial = np.where(R > 0.0, FR / np.where(R > 0.0, R, 1.0), 0.0)
+                dn = -radial * (dx * nimg[None, :, None, 0] + dy * nimg[None, :, None, 1]) \
+                    - FZ * nimg[None, :, None, 2]
+                w = qwts[None]
+                sv = np.sum(w * F, axis=2)
+                dv = np.sum(w * dn, axis=2)
+                c = famsign[f]
+                a0 = a0 + sv
+                a1 = a1 + c * sv
+                b0 = b0 + dv
+                b1 = b1 + c * dv
+            VS[2 * s, i0:i0 + rows] = a0
+            VS[2 * s + 1, i0:i0 + rows] = a1
+            VD[2 * s, i0:i0 + rows] = b0
+            VD[2 * s + 1, i0:i0 + rows] = b1
+
+
+def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym, h,
+                   centroid_rule=True, table=True):
+    """Regular (smooth) part of the finite-depth kernel, the numba path of
+    :func:`shallowmass.bem.regular.regular_values` in numpy.
+
+    Parameters
+    ----------
+    VS, VD : numpy.ndarray, shape (2·nsym, N, N)
+        Outputs: column 2s the K = 0 sum over the families of symmetry image s, column
+        2s + 1 the K = ∞ combination A + B − C − D [m] (VS), [-] (VD).
+    points : numpy.ndarray, shape (N, 3)
+        Collocation points [m].
+    areas : numpy.ndarray, shape (N,)
+        Panel areas [m²].
+    qpts, qwts : numpy.ndarray, shapes (N, q, 3), (N, q)
+        Panel rule points [m] and weights [m²].
+    normals : numpy.ndarray, shape (N, 3)
+        Unit panel normals [-].
+    transforms : numpy.ndarray, shape (4·nsym, 4)
+        Image maps ordered (symmetry image, family "ABCD").
+    nsym : int
+        Number of symmetry images.
+    h : float
+        Water depth [m].
+    centroid_rule : bool
+        The rule is the centroid rule at the collocation points (reciprocity shortcut).
+    table : bool
+        With the centroid rule, interpolate the kernel from a table (TABLE_PER_H nodes
+        per h, cubic) instead of calling it per pair (direct calls above
+        MAX_TABLE_NODES table nodes, as the numba path).
+
+    Returns
+    -------
+    float
+        The table spacing used [m] (0: direct kernel calls).
+    """
+    from .regular import FAMILY_SIGN_INFINITE, MAX_TABLE_NODES
+
+    tab_per_h = 40  # _regular_numba.TABLE_PER_H (not imported: that module imports numba)
+    if not centroid_rule:
+        _regular_general(VS, VD, points, qpts, qwts, normals, transforms, FAMILY_SIGN_INFINITE, nsym, h)
+        return 0.0
+    rmax = 2.0 * float(np.max(np.hypot(points[:, 0], points[:, 1]))) + 1e-9 * h
+    d = h / tab_per_h
+    tab = None
+    if table and (rmax / d + 4) * (5 * tab_per_h + 1) <= MAX_TABLE_NODES:
+        tab = _Table(build_table(h, rmax, tab_per_h), d, h)
+    else:
+        d = 0.0
+    _regular_centroid(VS, VD, points, areas, normals, transforms, FAMILY_SIGN_INFINITE, nsym, h, tab)
+    return d

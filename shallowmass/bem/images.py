@@ -1,0 +1,94 @@
+"""Image maps of the finite-depth kernel and the flat panels they act on (numpy only).
+
+The pieces of the assembly that both back ends share — the numba loops of
+:mod:`shallowmass.bem.assembly` and the numpy blocks of
+:mod:`shallowmass.bem._assembly_numpy` — kept free of numba so that a solve on the numpy
+back end never imports it (start-up: docs/bem.md, "Assembly back ends").
+
+Every image of a source panel is a diagonal reflection/translation
+Q → (s_x x, s_y y, s_z z + o_z): the symmetry mirrors of the mesh (x → −x, y → −y) times
+the image families of the Green function (A: Q itself, B: bottom image z → 2h − z, C:
+free-surface image z → −z, D: translation z → z − 2h; docs/architecture.md).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: Image families: (s_z, o_z / h) of the transform z → s_z z + o_z (source point image).
+FAMILIES = {"A": (1.0, 0.0), "B": (-1.0, 2.0), "C": (-1.0, 0.0), "D": (1.0, -2.0)}
+#: Weights c_f of the families in the positive kernel K = −G (paper 2.12, 2.13).
+FAMILY_WEIGHTS = {
+    "zero": {"A": 1.0, "B": 1.0, "C": 1.0, "D": 1.0},
+    "infinite": {"A": 1.0, "B": 1.0, "C": -1.0, "D": -1.0},
+}
+#: Exact integrals when |P − c| < NEAR_RATIO · diameter (c: panel centroid).
+NEAR_RATIO = 3.0
+#: 2×2 Gauss rule when NEAR_RATIO ≤ |P − c|/diameter < MID_RATIO, centroid rule beyond.
+MID_RATIO = 8.0
+
+
+def image_transforms(symmetry, families, h):
+    """Rows (s_x, s_y, s_z, o_z) and labels (sym_image, family) of all image maps.
+
+    Parameters
+    ----------
+    symmetry : tuple of str
+        Mesh symmetry, a subset of ("y", "x").
+    families : str
+        Image families, a subset of "ABCD" in this order.
+    h : float
+        Water depth [m] (ignored for families A and C).
+
+    Returns
+    -------
+    rows : numpy.ndarray, shape (T, 4)
+        (s_x, s_y, s_z, o_z [m]) per image map, ordered (symmetry image, family).
+    labels : list of ((int, int), str)
+        ((k_x, k_y) mirror exponents, family) per row.
+    """
+    sym_images = [(1.0, 1.0, (0, 0))]
+    if "y" in symmetry:
+        sym_images.append((1.0, -1.0, (0, 1)))
+    if "x" in symmetry:
+        sym_images += [(-sx, sy, (1, ky)) for sx, sy, (_, ky) in sym_images]
+    rows, labels = [], []
+    for sx, sy, key in sym_images:
+        for f in families:
+            sz, oz = FAMILIES[f]
+            rows.append((sx, sy, sz, oz * h if oz else 0.0))
+            labels.append((key, f))
+    return np.array(rows, dtype=float), labels
+
+
+def flat_panels(mesh):
+    """Flat versions of the mesh panels.
+
+    Corners projected on the plane through the centroid normal to the panel normal, so
+    that collocation at the centroid lies exactly on its own flat panel (the self solid
+    angle is then exactly the principal value 0).
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        The stored panels (solver frame, z down) [m].
+
+    Returns
+    -------
+    corners : numpy.ndarray, shape (N, 4, 3)
+        Flat panel corners [m] (a triangle repeats its last corner).
+    normals : numpy.ndarray, shape (N, 3)
+        Unit normals, out of the body into the fluid [-].
+    centroids : numpy.ndarray, shape (N, 3)
+        Panel centroids [m].
+    areas : numpy.ndarray, shape (N,)
+        Panel areas [m²].
+    diameters : numpy.ndarray, shape (N,)
+        Panel diameters [m].
+    """
+    c = np.array(mesh.corners, dtype=float)
+    n = np.array(mesh.normals, dtype=float)
+    g = np.array(mesh.centroids, dtype=float)
+    h = np.einsum("pkd,pd->pk", c - g[:, None, :], n)
+    flat = c - h[:, :, None] * n[:, None, :]
+    return (np.ascontiguousarray(flat), np.ascontiguousarray(n), np.ascontiguousarray(g),
+            np.array(mesh.areas, dtype=float), np.array(mesh.diameters, dtype=float))
