@@ -82,7 +82,7 @@ def _double_body(mesh, phi, parity=_SURGE_PARITY):
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    from .bem.panels import flat_panels
+    from .bem.images import flat_panels
     from .mesh.geometry import merge_close_vertices
 
     v = np.asarray(mesh.vertices, float)

@@ -109,7 +109,7 @@ def _resolution(resolution):
 
 def solve_ellipsoid(a, b, c, *, h_over_d=math.inf, limits=LIMITS, resolution="default", rho=1025.0,
                     deep_reference=True, heave_c1_zero=False, green=None, output="dataset",
-                    return_potentials=False, on_violation="raise"):
+                    return_potentials=False, on_violation="raise", backend="numba"):
     """Added mass of the half ellipsoid (x/a)² + (y/b)² + (z/c)² ≤ 1, 0 ≤ z ≤ c, floating
     in water of depth h = h_over_d·c.
 
@@ -124,7 +124,8 @@ def solve_ellipsoid(a, b, c, *, h_over_d=math.inf, limits=LIMITS, resolution="de
     ``return_potentials``: the potentials of the mesh ``ellipsoid_body(a, b, c, N)``, of
     the finer mesh 2N with a Richardson resolution).
     a, b, c    : also within shallowmass.bem.checks.SIZE_RANGE [m] (InputError).
-    ``on_violation`` applies to each solve and to the Richardson value.
+    ``on_violation`` applies to each solve and to the Richardson value; ``backend`` to
+    each solve ("auto" decides per solve, :func:`shallowmass.bem.solver.choose_backend`).
     """
     from .checks import check_on_violation, check_result, check_size
 
@@ -137,7 +138,7 @@ def solve_ellipsoid(a, b, c, *, h_over_d=math.inf, limits=LIMITS, resolution="de
     if res == "default":
         res = default_resolution(a, b, c, hd)
     kw = dict(h_over_d=hd, limits=limits, rho=rho, deep_reference=deep_reference,
-              heave_c1_zero=heave_c1_zero, green=green, on_violation=on_violation)
+              heave_c1_zero=heave_c1_zero, green=green, on_violation=on_violation, backend=backend)
     if output not in ("dataset", "arrays"):
         raise InputError(f"output = {output!r} is not valid; expected 'dataset' or 'arrays'")
     if res not in RICHARDSON_BASE:

@@ -29,7 +29,6 @@ from __future__ import annotations
 import math
 
 import numba as nb
-import numpy as np
 
 from .. import _numbacache  # noqa: F401  (imported before the decorators: numba cache outside the package)
 from .images import MID_RATIO, NEAR_RATIO, flat_panels  # noqa: F401  (re-exported)

@@ -10,9 +10,11 @@ with l = 1 m (2.27), k_ij = μ_ij(h)/μ_ij(∞) (2.28).
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import math
+import sys
 import time
 import warnings
 
@@ -22,9 +24,8 @@ from .. import __version__
 from .._threads import blas_threads_for
 from ..errors import AccuracyWarning, InputError, PhysicsError, UndefinedWarning, check_range
 from ..mesh import Mesh
-from .assembly import FAMILY_WEIGHTS, assemble_rankine, image_transforms
-from .panels import MID_RATIO, NEAR_RATIO, flat_panels
 from .checks import check_arrays, check_mesh_size, check_on_violation, resolution_violation
+from .images import FAMILY_WEIGHTS, MID_RATIO, NEAR_RATIO, flat_panels, image_transforms
 from .regular import quadrature_points, regular_values
 from .result import MODES, SolveArrays
 
@@ -107,53 +108,48 @@ def _blas_threads_by_size(fn):
     return wrapper
 
 
-@_blas_threads_by_size
-def solve(mesh, *, h_over_d=math.inf, limits=LIMITS, rho=1025.0, deep_reference=True,
-          heave_c1_zero=False, green=None, regular_rule="centroid", near_ratio=NEAR_RATIO,
-          mid_ratio=MID_RATIO, regular_table=True, return_potentials=False, output="dataset",
-          on_violation="raise"):
-    """Added mass of ``mesh`` at the frequency limits ``limits`` in water of depth h = h_over_d·d.
+BACKENDS = ("numba", "numpy", "auto")
+#: backend="auto" takes numpy when a solve has at most this many (pair, image map)
+#: Rankine evaluations, N_stored² · T, and numba's kernels are not loaded in the process
+#: yet: below it the numpy assembly costs less than numba's import and cache load
+#: (≈ 1.7 s warm, ≈ 35 s on the first run; measured in docs/bem.md, "Assembly back ends").
+AUTO_NUMPY_MAX_PAIRS = 6_000_000
 
-    mesh          : shallowmass.mesh.Mesh of the wetted surface (solver frame, z down, d = draft).
-    h_over_d      : depth over draft [-], inf (deep water) or ≥ 1 (1: keel on the bottom,
-                    meaningful only for surge, sway, yaw; AccuracyWarning).
-    limits        : subset of ("zero", "infinite") (K = 0 rigid free surface, K = ∞ φ = 0).
-    rho           : water density [kg/m³] > 0.
-    deep_reference: also solve the same mesh in deep water (from the same assembly) and
-                    give k_ij = μ_ij(h)/μ_ij(∞) (2.28). Deep water itself: k = 1.
-    heave_c1_zero : at K = 0 in finite depth, give the paper's C₁ := 0 values for modes of
-                    net flux Q ≠ 0 (labelled in ``reasons``) instead of NaN.
-    green         : None (numba kernel shallowmass.green.kernels.f_regular) or an object
-                    with ``regular(R, Z) -> (F, F_R, F_Z)`` for the smooth part of f.
-    regular_rule  : "centroid" (default) or "gauss4" quadrature of the smooth part.
-    near_ratio, mid_ratio : distance/diameter ratios for exact, 2×2 Gauss, centroid rules.
-    regular_table : interpolate the smooth part from a per-solve table of the numba kernel
-                    (centroid rule; measured effect on μ < 1e-7, docs/bem.md) instead of
-                    calling the kernel for every pair.
-    return_potentials : also return the panel potentials φ_j per unit velocity [m²/s per
-                    m/s = m for translations, m² per rad/s for rotations] at the stored
-                    panels' centroids: variable ``potential`` (limit, mode, panel) and
-                    coordinates ``centroid_x/y/z`` [m] (panel); NaN where the mode has no
-                    solution (K = 0, Q ≠ 0 in finite depth, unless heave_c1_zero).
-    on_violation  : "raise" (default): PhysicsError when the mesh does not resolve the body
-                    in this depth (checked before the assembly) or a result breaks what
-                    physics guarantees (shallowmass.bem.checks: positive semi-definite
-                    added-mass matrix of the defined modes at each limit, finite-depth
-                    diagonal not below deep water); "label": the affected limit comes
-                    back undefined (NaN, defined = false) with the reason in ``reasons``.
-                    The attribute ``checks`` (JSON) gives per limit the result and the
-                    smallest eigenvalue (over the largest) of the matrix and its deep reference.
 
-    output        : "dataset" (default) or "arrays": the same numbers as a
-                    :class:`shallowmass.bem.result.SolveArrays` of numpy arrays, without
-                    importing xarray (the command line's start-up); not with potentials.
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class _Inputs:
+    """Checked arguments of :func:`solve` (units as there)."""
 
-    Returns an xarray.Dataset (coords limit, i, j; variables added_mass [kg, kg m, kg m²],
-    mu (2.27, l = 1 m), k (2.28), defined, mu_error (NaN: no estimate from one mesh),
-    asymmetry; attrs panels, h [m], d [m], h_over_d, rho, volume [m³], length_scale [m],
-    version, settings, timings [s], reasons and checks (JSON text)).
-    """
-    t0 = time.perf_counter()
+    limits: tuple
+    rho: float
+    hd: float
+    near_ratio: float
+    mid_ratio: float
+    on_violation: str
+    backend: str
+    deep: bool
+    h: float
+    d: float
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class _ImagePlan:
+    """The systems to solve and the weights that combine the image-panel integrals into
+    their influence matrices (one matrix per (symmetry class, system))."""
+
+    classes: list
+    class_modes: dict
+    systems: list  # (limit, deep?) — finite depth first, then its deep reference
+    families: str
+    transforms: np.ndarray  # (T, 4) rows (s_x, s_y, s_z, o_z [m])
+    nimg: int  # symmetry images
+    weights: np.ndarray  # (T [+ 2·nimg], M): Rankine rows, then regular-part rows
+
+
+def _check_inputs(mesh, *, h_over_d, limits, rho, near_ratio, mid_ratio, output, return_potentials,
+                  regular_rule, green, on_violation, backend):
+    """Phase "checks": validate the arguments of :func:`solve` (InputError naming the
+    parameter, its value and the valid range) and return them as :class:`_Inputs`."""
     _check_mesh(mesh)
     limits = _check_limits(limits)
     rho = check_range("rho", rho, 0.0, lo_open=True)
@@ -168,18 +164,28 @@ def solve(mesh, *, h_over_d=math.inf, limits=LIMITS, rho=1025.0, deep_reference=
     if green is not None and not callable(getattr(green, "regular", None)):
         raise InputError(f"green = {green!r} is not valid; expected None (the numba kernel) or an object "
                          "with a method regular(R, Z) -> (F, F_R, F_Z), e.g. shallowmass.green.series")
+    if not isinstance(backend, str) or backend not in BACKENDS:
+        raise InputError(f"backend = {backend!r} is not valid; expected one of {BACKENDS}")
     on_violation = check_on_violation(on_violation)
     deep = math.isinf(hd)
+    d = mesh.draft
+    return _Inputs(limits=limits, rho=rho, hd=hd, near_ratio=near_ratio, mid_ratio=mid_ratio,
+                   on_violation=on_violation, backend=backend, deep=deep, h=math.inf if deep else hd * d, d=d)
+
+
+def _check_depth(mesh, inp):
+    """Phase "checks" (depth): the keel-contact warning, the resolution check (PhysicsError,
+    or its reason under on_violation="label") and the keel-gap warning. Returns the
+    reasons of an unresolved mesh (empty tuple: resolved)."""
+    hd, h = inp.hd, inp.h
     if hd == 1.0:
         warnings.warn("h_over_d = 1: the keel touches the bottom; results are meaningful only for "
-                      "surge, sway and yaw, and their accuracy is reduced", AccuracyWarning, stacklevel=2)
-    d = mesh.draft
-    h = math.inf if deep else hd * d
+                      "surge, sway and yaw, and their accuracy is reduced", AccuracyWarning, stacklevel=4)
     # the resolution check comes first: an unresolved mesh is refused before its warning
-    unresolved = () if deep or hd == 1.0 else tuple(t for t in [resolution_violation(mesh, h)] if t)
-    if unresolved and on_violation == "raise":
+    unresolved = () if inp.deep or hd == 1.0 else tuple(t for t in [resolution_violation(mesh, h)] if t)
+    if unresolved and inp.on_violation == "raise":
         raise PhysicsError(f"{unresolved[0]} (or pass on_violation='label' for a result with defined = false)")
-    if not deep and hd > 1.0:
+    if not inp.deep and hd > 1.0:
         from ..mesh.checks import keel_gap_ratio
 
         ratio, k = keel_gap_ratio(mesh, h)
@@ -188,26 +194,29 @@ def solve(mesh, *, h_over_d=math.inf, limits=LIMITS, rho=1025.0, deep_reference=
                           f"{h - mesh.vertices[mesh.faces[k]][:, 2].max():.3g} m); above "
                           f"{KEEL_WARN_RATIO:g} the error can exceed 1 %: refine the mesh toward the keel "
                           f"(about {ratio / KEEL_WARN_RATIO:.1f}x smaller panels there)",
-                          AccuracyWarning, stacklevel=2)
+                          AccuracyWarning, stacklevel=4)
+    return unresolved
 
-    corners, normals, cents, areas, diams = flat_panels(mesh)
-    sym = mesh.symmetry
-    classes, class_modes = _classes(sym)
-    # Systems to solve: (limit, deep?) — finite depth first, then its deep reference.
+
+def _image_weights(symmetry, inp, deep_reference):
+    """Phase "setup": systems, image maps and the weight of every image-panel integral in
+    every influence matrix (symmetry-class parity × family weight c_f of the limit)."""
+    deep, limits = inp.deep, inp.limits
+    classes, class_modes = _classes(symmetry)
     systems = [(lim, True) for lim in limits] if deep else \
         [(lim, False) for lim in limits] + ([(lim, True) for lim in limits] if deep_reference else [])
     families = "AC" if deep else "ABCD"
-    transforms, labels = image_transforms(sym, families, 0.0 if deep else h)
+    transforms, labels = image_transforms(symmetry, families, 0.0 if deep else inp.h)
     nsys = len(systems)
     nm = len(classes) * nsys
-    nimg = len(labels) // len(families)  # symmetry images
+    nimg = len(labels) // len(families)
     wr = np.zeros((len(labels), nm))  # Rankine weights, one row per (image, family)
     wg = np.zeros((2 * nimg, nm))  # regular-part weights, rows (image, limit) (finite depth)
     for t, ((kx, ky), fam) in enumerate(labels):
         s_img = t // len(families)
         for c, par in enumerate(classes):
             cw = 1.0
-            for s, p in zip(sym, par):
+            for s, p in zip(symmetry, par):
                 cw *= p ** (ky if s == "y" else kx)
             for k, (lim, is_deep) in enumerate(systems):
                 if is_deep and fam in "BD":
@@ -215,48 +224,111 @@ def solve(mesh, *, h_over_d=math.inf, limits=LIMITS, rho=1025.0, deep_reference=
                 wr[t, c * nsys + k] = cw * FAMILY_WEIGHTS[lim][fam]
                 if not is_deep:
                     wg[2 * s_img + LIMITS.index(lim), c * nsys + k] = cw
-    t1 = time.perf_counter()
-    table_step = 0.0
+    return _ImagePlan(classes=classes, class_modes=class_modes, systems=systems, families=families,
+                      transforms=transforms, nimg=nimg, weights=wr if deep else np.concatenate([wr, wg]))
+
+
+def choose_backend(backend, n_stored, n_transforms):
+    """The assembly back end a solve uses.
+
+    Parameters
+    ----------
+    backend : {"numba", "numpy", "auto"}
+        The requested back end. "auto" gives "numpy" when
+        ``n_stored² · n_transforms ≤ AUTO_NUMPY_MAX_PAIRS`` and numba's kernels are not
+        loaded in this process yet (one small solve, e.g. the command line), else "numba".
+    n_stored : int
+        Stored panels N (collocation points) [-].
+    n_transforms : int
+        Image maps T of the Rankine part [-].
+
+    Returns
+    -------
+    str
+        "numba" or "numpy".
+    """
+    if backend != "auto":
+        return backend
+    loaded = "shallowmass.bem.assembly" in sys.modules
+    return "numpy" if not loaded and n_stored * n_stored * n_transforms <= AUTO_NUMPY_MAX_PAIRS else "numba"
+
+
+def _assemble(panels, plan, inp, *, green, regular_rule, regular_table):
+    """Phase "assembly": the image-panel integrals VS [m], VD [-], shape (T [+ 2·nimg], N, N)
+    — Rankine parts per image map, then the regular part per (symmetry image, limit) in
+    finite depth. Returns VS, VD, the back end used, the table step [m] and the seconds
+    of the Rankine and the regular part."""
+    corners, normals, cents, areas, diams = panels
     n = len(cents)
-    nt = len(labels)
-    ncol = nt if deep else nt + 2 * nimg
+    nt = len(plan.transforms)
+    backend = choose_backend(inp.backend, n, nt)
+    if backend == "numpy":
+        from . import _assembly_numpy as kernels
+    else:
+        from . import assembly as kernels
+    t0 = time.perf_counter()
+    ncol = nt if inp.deep else nt + 2 * plan.nimg
     VS = np.empty((ncol, n, n))
     VD = np.empty((ncol, n, n))
     gp, gw = quadrature_points(corners, cents, areas, "gauss4")
-    assemble_rankine(cents, corners, normals, cents, areas, diams, gp, gw, transforms, near_ratio,
-                     mid_ratio, VS, VD)
-    t2 = time.perf_counter()
-    W = wr
-    if not deep:
+    kernels.assemble_rankine(cents, corners, normals, cents, areas, diams, gp, gw, plan.transforms,
+                             inp.near_ratio, inp.mid_ratio, VS, VD)
+    t1 = time.perf_counter()
+    table_step = 0.0
+    if not inp.deep:
         qp, qw = quadrature_points(corners, cents, areas, regular_rule)
-        table_step = regular_values(VS[nt:], VD[nt:], cents, areas, qp, qw, normals, transforms,
-                                    nimg, h, green, centroid_rule=regular_rule == "centroid",
-                                    table=regular_table)
-        W = np.concatenate([wr, wg])
-    t3 = time.perf_counter()
-    # Combine images, families and classes: one BLAS product per matrix kind.
-    S = (W.T @ VS.reshape(ncol, n * n)).reshape(nm, n, n)
-    del VS
-    D = (W.T @ VD.reshape(ncol, n * n)).reshape(nm, n, n)
-    del VD
-    t3b = time.perf_counter()
+        centroid = regular_rule == "centroid"
+        if backend == "numpy" and green is None:
+            from ._assembly_numpy import regular_values as regular_numpy
 
-    # Generalised normals at the (flat-panel) centroids, mode by mode.
+            table_step = regular_numpy(VS[nt:], VD[nt:], cents, areas, qp, qw, normals, plan.transforms,
+                                       plan.nimg, inp.h, centroid_rule=centroid, table=regular_table)
+        else:
+            table_step = regular_values(VS[nt:], VD[nt:], cents, areas, qp, qw, normals, plan.transforms,
+                                        plan.nimg, inp.h, green, centroid_rule=centroid, table=regular_table)
+    return VS, VD, backend, table_step, t1 - t0, time.perf_counter() - t1
+
+
+def _combine(weights, VS, VD):
+    """Phase "combination": images, families and classes into the influence matrices
+    S [m], D [-] of shape (M, N, N), one BLAS product per matrix kind (frees VS, VD)."""
+    ncol, n, _ = VS.shape
+    nm = weights.shape[1]
+    S = (weights.T @ VS.reshape(ncol, n * n)).reshape(nm, n, n)
+    D = (weights.T @ VD.reshape(ncol, n * n)).reshape(nm, n, n)
+    return S, D
+
+
+def _generalised_normals(cents, normals):
+    """n_1..n_6 at the flat-panel centroids, shape (N, 6) [-, m for rotations]."""
     x, y, z = cents.T
     nx, ny, nz = normals.T
-    gn = np.stack([nx, ny, nz, y * nz - z * ny, z * nx - x * nz, x * ny - y * nx], axis=1)
-    mult = 2.0 ** len(sym)  # stored part → complete body
-    # Net flux Q_j = ∫ n_j dS over the complete body (zero unless n_j is even in all mirrors).
-    even = np.array([all(MODE_PARITY[s][j] == 1 for s in sym) for j in range(6)])
+    return np.stack([nx, ny, nz, y * nz - z * ny, z * nx - x * nz, x * ny - y * nx], axis=1)
+
+
+def _net_flux(gn, areas, symmetry):
+    """Modes with net flux Q_j = ∫ n_j dS ≠ 0 over the complete body (zero unless n_j is
+    even in all mirrors), as a bool array (6,)."""
+    mult = 2.0 ** len(symmetry)
+    even = np.array([all(MODE_PARITY[s][j] == 1 for s in symmetry) for j in range(6)])
     Q = np.where(even, mult * gn.T @ areas, 0.0)
     Qscale = mult * np.abs(gn).T @ areas
-    flux = np.abs(Q) > 1e-6 * Qscale
+    return np.abs(Q) > 1e-6 * Qscale
 
+
+def _linear_solves(S, D, gn, areas, plan, inp, *, mult, want_potentials):
+    """Phase "linear solves": per (class, system) the LU solve of
+    (2π − D) φ = −S ∂φ/∂n for all modes of the class at once, and the raw added-mass
+    matrices m_ij = −ρ ∫ φ_i n_j dS (2.26) of the complete body [kg, kg m, kg m²].
+    ``mult`` = 2^{#symmetries} (stored part → complete body). Returns raw (systems, 6, 6),
+    the potentials (limit, 6, N) or None, and the same-class mask (6, 6)."""
+    n = S.shape[1]
+    nsys = len(plan.systems)
     raw = np.zeros((nsys, 6, 6))
-    pots = np.full((len(limits), 6, n), np.nan) if return_potentials else None
+    pots = np.full((len(inp.limits), 6, n), np.nan) if want_potentials else None
     same_class = np.zeros((6, 6), bool)
-    for c, par in enumerate(classes):
-        js = class_modes[par]
+    for c, par in enumerate(plan.classes):
+        js = plan.class_modes[par]
         if not js:
             continue
         same_class[np.ix_(js, js)] = True
@@ -267,20 +339,26 @@ def solve(mesh, *, h_over_d=math.inf, limits=LIMITS, rho=1025.0, deep_reference=
             rhs = -S[m] @ gn[:, js]
             phi = np.linalg.solve(A, rhs)  # LAPACK gesv (LU with partial pivoting)
             # m_ij = −ρ ∫ φ_i n_j dS; rows i are the potentials.
-            raw[k][np.ix_(js, js)] = -rho * mult * (phi.T * areas) @ gn[:, js]
-            lim_k, deep_k = systems[k]
-            if pots is not None and deep_k == deep:  # the requested depth, not the reference
-                pots[limits.index(lim_k)][js] = phi.T
-    t4 = time.perf_counter()
+            raw[k][np.ix_(js, js)] = -inp.rho * mult * (phi.T * areas) @ gn[:, js]
+            lim_k, deep_k = plan.systems[k]
+            if pots is not None and deep_k == inp.deep:  # the requested depth, not the reference
+                pots[inp.limits.index(lim_k)][js] = phi.T
+    return raw, pots, same_class
 
-    vol = body_volume(mesh)
-    scale = rho * vol  # m0 l^k with l = 1 m
+
+def _post_process(raw, flux, same_class, plan, inp, *, heave_c1_zero):
+    """Phase "post-processing": symmetrised added mass per limit and depth, the undefined
+    K = 0 finite-depth entries of net-flux modes (or the paper's C₁ := 0 values), the
+    asymmetry measure, and their reasons. Returns (added mass, its deep reference)
+    [kg, kg m, kg m²] of shape (limit, 6, 6), defined (limit, 6, 6), asymmetry (limit,)
+    [-] and reasons {"limit,i,j": text}."""
+    limits, deep = inp.limits, inp.deep
     out_am = np.full((len(limits), 6, 6), np.nan)
     out_deep = np.full((len(limits), 6, 6), np.nan)
     defined = np.ones((len(limits), 6, 6), bool)
     asym = np.zeros(len(limits))
     reasons = {}
-    for k, (lim, is_deep) in enumerate(systems):
+    for k, (lim, is_deep) in enumerate(plan.systems):
         r = raw[k]
         sym_m = 0.5 * (r + r.T)
         li = limits.index(lim)
@@ -314,47 +392,164 @@ def solve(mesh, *, h_over_d=math.inf, limits=LIMITS, rho=1025.0, deep_reference=
             out_am[li] = sym_m
     if deep:
         out_deep = out_am.copy()
-    if pots is not None and not deep and not heave_c1_zero:
-        for li, lim in enumerate(limits):
-            if lim == "zero":
-                pots[li, flux] = np.nan  # no K = 0 solution with Q ≠ 0 in finite depth
     if reasons and not heave_c1_zero:
         warnings.warn(f"{len(reasons)} added-mass entries are undefined (NaN): K = 0 in finite depth "
                       "with net flux Q ≠ 0 has no solution (paper sec. 4); heave_c1_zero=True gives "
-                      "the paper's C1 := 0 values", UndefinedWarning, stacklevel=2)
+                      "the paper's C1 := 0 values", UndefinedWarning, stacklevel=4)
+    return out_am, out_deep, defined, asym, reasons
 
+
+def _coefficients(out_am, out_deep, scale, *, with_k):
+    """μ_ij = m_ij/(ρ∇ l^k) with l = 1 m (2.27) for the result and its deep reference, and
+    k_ij = μ_ij(h)/μ_ij(∞) (2.28; NaN where the deep value vanishes or without reference)."""
     lscale = 1.0  # l = 1 m, (2.27)
     pw = _ROT[:, None] + _ROT[None, :]
     mu = out_am / (scale * lscale ** pw)
     mu_deep = out_deep / (scale * lscale ** pw)
-    if deep or deep_reference:
-        with np.errstate(invalid="ignore", divide="ignore"):
-            dd = np.sqrt(np.abs(np.einsum("lii->li", mu_deep))[:, :, None]
-                         * np.abs(np.einsum("lii->li", mu_deep))[:, None, :])
-            kk = np.where(np.abs(mu_deep) > 1e-8 * dd, mu / mu_deep, np.nan)
-    else:
-        kk = np.full_like(mu, np.nan)
-    t5 = time.perf_counter()
+    if not with_k:
+        return mu, mu_deep, np.full_like(mu, np.nan)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dd = np.sqrt(np.abs(np.einsum("lii->li", mu_deep))[:, :, None]
+                     * np.abs(np.einsum("lii->li", mu_deep))[:, None, :])
+        kk = np.where(np.abs(mu_deep) > 1e-8 * dd, mu / mu_deep, np.nan)
+    return mu, mu_deep, kk
 
+
+@_blas_threads_by_size
+def solve(mesh, *, h_over_d=math.inf, limits=LIMITS, rho=1025.0, deep_reference=True,
+          heave_c1_zero=False, green=None, regular_rule="centroid", near_ratio=NEAR_RATIO,
+          mid_ratio=MID_RATIO, regular_table=True, return_potentials=False, output="dataset",
+          on_violation="raise", backend="numba"):
+    """Added mass of a floating body at the frequency limits K = 0 and K = ∞ in water of
+    depth h = h_over_d·d.
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        Wetted surface (solver frame, z down, d = draft [m]).
+    h_over_d : float, default inf
+        Depth over draft [-]: inf (deep water) or ≥ 1 (1: keel on the bottom, meaningful
+        only for surge, sway, yaw; AccuracyWarning).
+    limits : str or sequence of str, default ("zero", "infinite")
+        Subset of ("zero", "infinite"): K = 0 rigid free surface, K = ∞ φ = 0 on it.
+    rho : float, default 1025
+        Water density [kg/m³], > 0.
+    deep_reference : bool, default True
+        Also solve the same mesh in deep water (from the same assembly) and give
+        k_ij = μ_ij(h)/μ_ij(∞) (2.28). Deep water itself: k = 1.
+    heave_c1_zero : bool, default False
+        At K = 0 in finite depth, give the paper's C₁ := 0 values for modes of net flux
+        Q ≠ 0 (labelled in ``reasons``) instead of NaN.
+    green : object or None, default None
+        None: the production kernel (shallowmass.green.kernels.f_regular, or its numpy
+        twin on the numpy back end); else an object with ``regular(R, Z) -> (F, F_R,
+        F_Z)`` [1/m, 1/m²] for the smooth part of f.
+    regular_rule : {"centroid", "gauss4"}, default "centroid"
+        Quadrature of the smooth part over a panel.
+    near_ratio, mid_ratio : float, defaults 3 and 8
+        Distance/diameter ratios [-] below which the Rankine integral is exact and 2×2
+        Gauss, the centroid rule beyond (near_ratio ≥ 1, mid_ratio ≥ near_ratio).
+    regular_table : bool, default True
+        Interpolate the smooth part from a per-solve table of the kernel (centroid rule;
+        measured effect on μ < 1e-7, docs/bem.md) instead of calling it for every pair.
+    return_potentials : bool, default False
+        Also return the panel potentials φ_j per unit velocity [m for translations, m²
+        for rotations] at the stored panels' centroids: variable ``potential`` (limit,
+        mode, panel) and coordinates ``centroid_x/y/z`` [m] (panel); NaN where the mode
+        has no solution (K = 0, Q ≠ 0 in finite depth, unless heave_c1_zero).
+    output : {"dataset", "arrays"}, default "dataset"
+        An xarray.Dataset, or the same numbers as a
+        :class:`shallowmass.bem.result.SolveArrays` without importing xarray (the command
+        line's start-up); "arrays" not with return_potentials.
+    on_violation : {"raise", "label"}, default "raise"
+        "raise": PhysicsError when the mesh does not resolve the body in this depth
+        (checked before the assembly) or a result breaks what physics guarantees
+        (shallowmass.bem.checks: positive semi-definite added-mass matrix of the defined
+        modes at each limit, finite-depth diagonal not below deep water); "label": the
+        affected limit comes back undefined (NaN, defined = false) with the reason in
+        ``reasons``. The attribute ``checks`` (JSON) gives per limit the result and the
+        smallest eigenvalue (over the largest) of the matrix and its deep reference.
+    backend : {"numba", "numpy", "auto"}, default "numba"
+        Assembly back end: numba's compiled loops (fastest per panel pair; the table
+        sweeps), numpy (no numba import and no compile: faster for one small solve;
+        the same numbers to ~1e-13 relative), or "auto" (numpy for one small solve,
+        :func:`choose_backend`; the command line). The one used is in ``settings``.
+
+    Returns
+    -------
+    xarray.Dataset or SolveArrays
+        Coordinates limit, i, j; variables added_mass [kg, kg m, kg m²], mu (2.27,
+        l = 1 m), mu_deep, k (2.28), defined, mu_error (NaN: no estimate from one mesh),
+        asymmetry; attributes panels, h [m], d [m], h_over_d, rho [kg/m³], volume [m³],
+        length_scale [m], version, settings, timings [s] (setup, assembly_rankine,
+        assembly_regular, combine, solve, post, checks, total), reasons and checks
+        (JSON text).
+
+    Raises
+    ------
+    InputError
+        A bad argument (named, with its value and the valid range).
+    PhysicsError
+        With on_violation="raise": the mesh does not resolve the body at this depth, or
+        a result fails a physics check.
+    """
+    t0 = time.perf_counter()
+    inp = _check_inputs(mesh, h_over_d=h_over_d, limits=limits, rho=rho, near_ratio=near_ratio,
+                        mid_ratio=mid_ratio, output=output, return_potentials=return_potentials,
+                        regular_rule=regular_rule, green=green, on_violation=on_violation, backend=backend)
+    unresolved = _check_depth(mesh, inp)
+    panels = flat_panels(mesh)
+    _, normals, cents, areas, _ = panels
+    plan = _image_weights(mesh.symmetry, inp, deep_reference)
+    t1 = time.perf_counter()
+    VS, VD, used, table_step, t_rankine, _ = _assemble(
+        panels, plan, inp, green=green, regular_rule=regular_rule, regular_table=regular_table)
+    t3 = time.perf_counter()
+    S, D = _combine(plan.weights, VS, VD)
+    del VS, VD
+    t3b = time.perf_counter()
+    gn = _generalised_normals(cents, normals)
+    flux = _net_flux(gn, areas, mesh.symmetry)
+    raw, pots, same_class = _linear_solves(S, D, gn, areas, plan, inp, mult=2.0 ** len(mesh.symmetry),
+                                           want_potentials=return_potentials)
+    del S, D
+    t4 = time.perf_counter()
+    out_am, out_deep, defined, asym, reasons = _post_process(raw, flux, same_class, plan, inp,
+                                                             heave_c1_zero=heave_c1_zero)
+    if pots is not None and not inp.deep and not heave_c1_zero:
+        for li, lim in enumerate(inp.limits):
+            if lim == "zero":
+                pots[li, flux] = np.nan  # no K = 0 solution with Q ≠ 0 in finite depth
+    vol = body_volume(mesh)
+    mu, mu_deep, kk = _coefficients(out_am, out_deep, inp.rho * vol, with_k=inp.deep or deep_reference)
+    t5 = time.perf_counter()
     settings = {"formulation": "potential (2.25), flat constant panels, centroid collocation",
-                "near_ratio": near_ratio, "mid_ratio": mid_ratio, "regular_rule": regular_rule,
-                "green": "numba f_regular" if green is None else type(green).__name__,
-                "regular_table_step": table_step,
-                "symmetry": list(sym), "families": families, "heave_c1_zero": bool(heave_c1_zero),
-                "deep_reference": bool(deep_reference or deep), "net_flux_modes":
+                "near_ratio": inp.near_ratio, "mid_ratio": inp.mid_ratio, "regular_rule": regular_rule,
+                "green": ("numba f_regular" if used == "numba" else "numpy f_regular") if green is None
+                else type(green).__name__,
+                "regular_table_step": table_step, "backend": used, "backend_requested": inp.backend,
+                "symmetry": list(mesh.symmetry), "families": plan.families, "heave_c1_zero": bool(heave_c1_zero),
+                "deep_reference": bool(deep_reference or inp.deep), "net_flux_modes":
                     [MODES[j] for j in range(6) if flux[j]], "mesh": mesh.name}
-    attrs = {"panels": int(mesh.n_panels_full), "panels_stored": int(n), "h": h, "d": d,
-             "h_over_d": hd, "rho": rho, "volume": vol, "length_scale": _half_length(mesh),
+    attrs = {"panels": int(mesh.n_panels_full), "panels_stored": len(cents), "h": inp.h, "d": inp.d,
+             "h_over_d": inp.hd, "rho": inp.rho, "volume": vol, "length_scale": _half_length(mesh),
              "version": __version__, "settings": json.dumps(settings), "reasons": json.dumps(reasons)}
     arrays = {"added_mass": out_am, "mu": mu, "mu_deep": mu_deep, "k": kk, "defined": defined}
-    check_arrays(limits, arrays, attrs, on_violation, before=unresolved)
+    check_arrays(inp.limits, arrays, attrs, inp.on_violation, before=unresolved)
     t6 = time.perf_counter()
-    timings = {"setup": t1 - t0, "assembly_rankine": t2 - t1, "assembly_regular": t3 - t2,
+    timings = {"setup": t1 - t0, "assembly_rankine": t_rankine, "assembly_regular": (t3 - t1) - t_rankine,
                "combine": t3b - t3, "solve": t4 - t3b, "post": t5 - t4, "checks": t6 - t5, "total": t6 - t0}
     attrs["timings"] = json.dumps(timings)
+    return _result(arrays, asym, attrs, inp.limits, pots, cents, output)
+
+
+def _result(arrays, asym, attrs, limits, pots, cents, output):
+    """The SolveArrays (output="arrays") or its xarray.Dataset, with the potentials."""
+    mu = arrays["mu"]
     result = SolveArrays(
-        limits=tuple(limits), added_mass=out_am, mu=mu, mu_deep=mu_deep, k=kk, defined=defined,
-        mu_error=np.full_like(mu, np.nan), asymmetry=asym, attrs=attrs)
+        limits=tuple(limits), added_mass=arrays["added_mass"], mu=mu, mu_deep=arrays["mu_deep"],
+        k=arrays["k"], defined=arrays["defined"], mu_error=np.full_like(mu, np.nan), asymmetry=asym,
+        attrs=attrs)
     if output == "arrays":
         return result
     extra, extra_coords = {}, {}

@@ -61,7 +61,9 @@ def register(subparsers):
 
 def compute(args):
     """The solve result for parsed arguments: a shallowmass.bem.result.SolveArrays (numpy
-    arrays; no xarray on the command line's path: start-up, benchmarks/bench_startup.py)."""
+    arrays; no xarray on the command line's path: start-up, benchmarks/bench_startup.py).
+    The assembly back end is "auto": numpy (no numba import, no compile) for one small
+    solve (shallowmass.bem.solver.choose_backend)."""
     from ..bem import solve, solve_ellipsoid
 
     hd = _depth(args.h_over_d)
@@ -74,14 +76,14 @@ def compute(args):
 
         mesh = read_mesh(args.mesh)
         return solve(mesh, h_over_d=hd, limits=limits, rho=rho, heave_c1_zero=args.heave_c1_zero,
-                     output="arrays", on_violation=args.on_violation)
+                     output="arrays", on_violation=args.on_violation, backend="auto")
     a, b, c = args.ellipsoid
     if args.high and args.panels is not None:
         raise InputError("--high and --resolution exclude each other")
     res = "high" if args.high else ("default" if args.panels is None else args.panels)
     return solve_ellipsoid(a, b, c, h_over_d=hd, limits=limits, rho=rho, resolution=res,
                            heave_c1_zero=args.heave_c1_zero, output="arrays",
-                           on_violation=args.on_violation)
+                           on_violation=args.on_violation, backend="auto")
 
 
 def format_table(ds):

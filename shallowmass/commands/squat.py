@@ -99,7 +99,7 @@ def compute(args):
     texts = []
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        coef = squat_coefficients(mesh, h_over_d=hd, kg=args.kg, pressure=pressure)
+        coef = squat_coefficients(mesh, h_over_d=hd, kg=args.kg, pressure=pressure, backend="auto")
         res = evaluate(coef, Fh=args.Fh, speed=args.speed)
     for w in caught:
         if "undefined" not in str(w.message):  # K = 0 heave NaN: not used by the squat

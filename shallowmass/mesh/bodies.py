@@ -35,6 +35,7 @@ triangles (a quad whose last vertex repeats), as ``Mesh`` expects.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -216,14 +217,41 @@ def spheroid(a: float, r: float, **kwargs) -> Mesh:
     return ellipsoid(a, r, r, **kwargs)
 
 
-def _quarter_ellipse_arc(p: float, q: float) -> float:
-    """Arc length of a quarter of the ellipse with half-axes p, q [m]: max(p, q)·E(m),
-    m = 1 − (min/max)², with E the complete elliptic integral of the second kind
-    (∫₀^{π/2} √(p² sin² t + q² cos² t) dt in closed form)."""
-    from scipy.special import ellipe  # scipy.special, not scipy.integrate: CLI start-up
+#: Gauss–Legendre nodes per sub-interval of :func:`_quarter_ellipse_arc`.
+_ARC_NODES = 20
 
+
+@functools.lru_cache(maxsize=1)
+def _legendre_rule():
+    from numpy.polynomial.legendre import leggauss
+
+    return leggauss(_ARC_NODES)
+
+
+def _quarter_ellipse_arc(p: float, q: float) -> float:
+    """Arc length of a quarter of the ellipse with half-axes p, q [m],
+    ∫₀^{π/2} √(big² sin² t + small² cos² t) dt = max(p, q)·E(1 − (min/max)²).
+
+    Composite Gauss–Legendre (numpy; scipy.special costs 0.35–0.65 s of the command
+    line's start-up): the integrand has a kink of width w = small/big at t = 0 (its
+    singularities lie at t ≈ ±i w), so the sub-intervals double in length from
+    [0, w/4] on and each is a fixed fraction of its distance to them: _ARC_NODES nodes
+    on each give rounding-level accuracy for every ratio (tests/test_bem_backend.py:
+    against scipy.special.ellipe to 1e-13 for small/big in [1e-6, 1]).
+    """
     big, small = max(p, q), min(p, q)
-    return big * float(ellipe(1.0 - (small / big) ** 2))
+    x, w = _legendre_rule()
+    edges = [0.0]
+    step = 0.25 * small / big
+    while edges[-1] + step < 0.5 * math.pi:
+        edges.append(edges[-1] + step)
+        step = edges[-1]  # next interval as long as the distance to 0
+    edges.append(0.5 * math.pi)
+    lo = np.array(edges[:-1])[:, None]
+    half = 0.5 * np.diff(edges)[:, None]
+    t = lo + half * (x + 1.0)
+    f = np.sqrt((big * np.sin(t)) ** 2 + (small * np.cos(t)) ** 2)
+    return float(np.sum(half * w * f))
 
 
 def panel_counts(a: float, b: float, c: float, resolution) -> tuple[int, int]:
