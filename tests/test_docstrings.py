@@ -52,6 +52,10 @@ DOCUMENTED_MODULES = (
     "shallowmass.green.images",
     "shallowmass.green.kernels",
     "shallowmass.bem.regular",
+    "shallowmass.bem.solver",
+    "shallowmass.bem.images",
+    "shallowmass.bem._assembly_numpy",
+    "shallowmass.bem._kernel_numpy",
 )
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]

@@ -153,7 +153,7 @@ def assemble_rankine(points, corners, normals, centroids, areas, diams, gpts, gw
     gpts, gwts : numpy.ndarray, shapes (N, 4, 3) and (N, 4)
         2×2 Gauss rule of each flat panel [m], [m²] (regular.quadrature_points "gauss4").
     transforms : numpy.ndarray, shape (T, 4)
-        Image maps (s_x, s_y, s_z, o_z [m]).
+        Image maps (s_x, s_y, s_z [-], o_z [m]).
     near, mid : float
         Distance/diameter ratios: exact integral below ``near``, 2×2 Gauss below
         ``mid``, centroid rule beyond [-].
@@ -376,8 +376,9 @@ def _regular_general(VS, VD, points, qpts, qwts, normals, transforms, famsign, n
 
 def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym, h,
                    centroid_rule=True, table=True):
-    """Regular (smooth) part of the finite-depth kernel, the numba path of
-    :func:`shallowmass.bem.regular.regular_values` in numpy.
+    """Regular (smooth) part of the finite-depth kernel in the influence matrices.
+
+    The numba path of :func:`shallowmass.bem.regular.regular_values` in numpy.
 
     Parameters
     ----------
@@ -393,7 +394,7 @@ def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym,
     normals : numpy.ndarray, shape (N, 3)
         Unit panel normals [-].
     transforms : numpy.ndarray, shape (4·nsym, 4)
-        Image maps ordered (symmetry image, family "ABCD").
+        Image maps (s_x, s_y, s_z [-], o_z [m]) ordered (symmetry image, family "ABCD").
     nsym : int
         Number of symmetry images.
     h : float

@@ -299,8 +299,9 @@ def _modal_grid(r, zr):
 
 
 def build_table(h, rmax, per_h):
-    """Table of (F, F_R, F_Z) of the regular part, the nodes of
-    :func:`shallowmass.bem._regular_numba.build_table`.
+    """Table of (F, F_R, F_Z) of the regular part on a uniform (R, Z) grid.
+
+    The nodes of :func:`shallowmass.bem._regular_numba.build_table`.
 
     Parameters
     ----------

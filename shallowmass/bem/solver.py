@@ -83,9 +83,22 @@ def _check_mesh(mesh):
 
 
 def body_volume(mesh):
-    """Displaced volume of the complete body [m³]: divergence theorem with (0, 0, z) and the
-    outward (body → fluid) normal, V = ∫ z n_z dS (the waterplane z = 0 adds nothing;
-    z n_z is even in both mirrors, so the stored part times 2^{#symmetries})."""
+    """Displaced volume of the complete body.
+
+    Divergence theorem with (0, 0, z) and the outward (body → fluid) normal,
+    V = ∫ z n_z dS (the waterplane z = 0 adds nothing; z n_z is even in both mirrors, so
+    the stored part times 2^{#symmetries}).
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        Wetted surface (solver frame, z down) [m].
+
+    Returns
+    -------
+    float
+        Volume [m³].
+    """
     return float(2.0 ** len(mesh.symmetry) * np.sum(mesh.centroids[:, 2] * mesh.normals[:, 2] * mesh.areas))
 
 
@@ -420,8 +433,7 @@ def solve(mesh, *, h_over_d=math.inf, limits=LIMITS, rho=1025.0, deep_reference=
           heave_c1_zero=False, green=None, regular_rule="centroid", near_ratio=NEAR_RATIO,
           mid_ratio=MID_RATIO, regular_table=True, return_potentials=False, output="dataset",
           on_violation="raise", backend="numba"):
-    """Added mass of a floating body at the frequency limits K = 0 and K = ∞ in water of
-    depth h = h_over_d·d.
+    """Added mass of a floating body at K = 0 and K = ∞ in water of depth h = h_over_d·d.
 
     Parameters
     ----------
@@ -574,9 +586,20 @@ def _half_length(mesh):
 
 
 def result_to_dict(ds):
-    """JSON-ready dict of a solve result (Dataset or SolveArrays): mu, added_mass, k,
-    mu_deep, mu_error, defined per limit as 6×6 lists (None where undefined/unavailable),
-    and h_over_d (None in deep water, with "deep": true), panels, h, d, rho, volume,
-    settings, timings, reasons."""
+    """JSON-ready dict of a solve result.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset or SolveArrays
+        A result of :func:`solve` or :func:`shallowmass.bem.solve_ellipsoid`.
+
+    Returns
+    -------
+    dict
+        mu, added_mass [kg, kg m, kg m²], k, mu_deep, mu_error, defined per limit as 6×6
+        lists (None where undefined/unavailable), and h_over_d (None in deep water, with
+        "deep": true), panels, h [m], d [m], rho [kg/m³], volume [m³], settings,
+        timings [s], reasons.
+    """
     arrays = ds if isinstance(ds, SolveArrays) else SolveArrays.from_dataset(ds)
     return arrays.to_dict()
