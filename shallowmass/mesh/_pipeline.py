@@ -17,7 +17,20 @@ GRAVITY = 9.80665  # [m/s^2], written into GDF headers (WAMIT's GRAV)
 
 
 def file_to_solver(points, waterline=0.0) -> np.ndarray:
-    """(x, y, z) with z up, waterline at z = ``waterline`` → solver frame (x, −y, −(z − wl)) [m]."""
+    """Points of a file frame (z up) in the solver frame: (x, −y, −(z − waterline)).
+
+    Parameters
+    ----------
+    points : array_like
+        (..., 3) coordinates [m], z up.
+    waterline : float
+        Height of the waterline in the file's frame [m].
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, 3) coordinates [m], z down from the waterline, y to starboard.
+    """
     p = np.array(points, dtype=float, copy=True).reshape(-1, 3)
     p[:, 1] *= -1.0
     p[:, 2] = -(p[:, 2] - waterline)
@@ -25,7 +38,20 @@ def file_to_solver(points, waterline=0.0) -> np.ndarray:
 
 
 def solver_to_file(points, waterline=0.0) -> np.ndarray:
-    """Inverse of :func:`file_to_solver` [m]."""
+    """Points of the solver frame in a file frame (z up): inverse of :func:`file_to_solver`.
+
+    Parameters
+    ----------
+    points : array_like
+        (..., 3) solver-frame coordinates [m].
+    waterline : float
+        Height of the waterline in the file's frame [m].
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, 3) coordinates [m], z up.
+    """
     p = np.array(points, dtype=float, copy=True).reshape(-1, 3)
     p[:, 1] *= -1.0
     p[:, 2] = waterline - p[:, 2]
@@ -33,6 +59,23 @@ def solver_to_file(points, waterline=0.0) -> np.ndarray:
 
 
 def parse_symmetry(symmetry):
+    """The ``symmetry`` keyword of the readers in canonical form.
+
+    Parameters
+    ----------
+    symmetry : "auto", str, tuple of str or None
+        "auto", None / "none" / "" (no symmetry), a plane "y" or "x", or a tuple of them.
+
+    Returns
+    -------
+    "auto" or tuple of str
+        "auto", or the planes in the order ("y", "x").
+
+    Raises
+    ------
+    InputError
+        For anything else (naming the value and the valid choices).
+    """
     if symmetry is None:
         return ()
     if isinstance(symmetry, str):
@@ -49,6 +92,46 @@ def parse_symmetry(symmetry):
 
 def finish(vertices, faces, *, file_symmetry=(), symmetry="auto", wetted_only=True, merge_tol=None,
             check=True, flip_normals=False, name="mesh", source="file"):
+    """The readers' shared pipeline: merge → file symmetry → clip → symmetry → check.
+
+    Parameters
+    ----------
+    vertices : array_like
+        (nv, 3) solver-frame coordinates [m] as read.
+    faces : array_like of int
+        (nf, 3 or 4) vertex indices as read.
+    file_symmetry : tuple of str
+        Planes the file declares (its stored half is completed or put on y ≥ 0, x ≥ 0).
+    symmetry : "auto", tuple of str or ()
+        The symmetry the caller asked for (:func:`parse_symmetry`).
+    wetted_only : bool
+        Cut at the waterline (:func:`clip_to_wetted`).
+    merge_tol : float, optional
+        Merge distance [m] (default 1e-6 × the extent).
+    check : bool
+        Run check_mesh on the result.
+    flip_normals : bool
+        Reverse every panel first.
+    name : str
+        Name of the Mesh.
+    source : str
+        The file, named in messages.
+
+    Returns
+    -------
+    Mesh
+
+    Raises
+    ------
+    MeshError
+        For no panels, non-finite coordinates, only degenerate panels, or from the
+        symmetry steps and check_mesh.
+
+    Warns
+    -----
+    UserWarning
+        When panels collapse after merging and are dropped.
+    """
     v = np.asarray(vertices, float)
     if flip_normals:  # the file numbers its vertices clockwise seen from the fluid
         faces = np.asarray(faces)[:, ::-1]
@@ -79,10 +162,27 @@ def finish(vertices, faces, *, file_symmetry=(), symmetry="auto", wetted_only=Tr
 
 
 def apply_symmetry(mesh, sym, source):
-    """The mesh stored with the symmetry the caller asked for: "auto" detects it; a tuple
-    of planes completes the body (exact mirror panels, welded seams) if it was stored with
-    other planes, then reduces it to those planes, or raises MeshError naming the plane in
-    which the body is not mirror-symmetric; () gives the complete body."""
+    """The mesh stored with the symmetry the caller asked for.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    sym : "auto" or tuple of str
+        "auto" detects it; a tuple of planes completes the body (exact mirror panels,
+        welded seams) if it was stored with other planes, then reduces it to those
+        planes; () gives the complete body.
+    source : str
+        The file, named in messages.
+
+    Returns
+    -------
+    Mesh
+
+    Raises
+    ------
+    MeshError
+        Naming the plane in which the body is not mirror-symmetric.
+    """
     if sym == "auto":
         return detect_symmetry(mesh)
     if mesh.symmetry and tuple(mesh.symmetry) != sym:

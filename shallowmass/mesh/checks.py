@@ -27,7 +27,17 @@ KEEL_RATIO = 1.0
 
 
 def length_scale(mesh: Mesh) -> float:
-    """Largest extent of the stored vertices [m] (1 for an empty or point mesh)."""
+    """Largest extent of the stored vertices along x, y or z.
+
+    Parameters
+    ----------
+    mesh : Mesh
+
+    Returns
+    -------
+    float
+        Extent [m]; 1 for an empty or point mesh.
+    """
     v = mesh.vertices
     if len(v) == 0:
         return 1.0
@@ -49,15 +59,42 @@ def check_mesh(mesh: Mesh, *, h: float | None = None, tol: float | None = None,
                keel_ratio: float = KEEL_RATIO) -> Mesh:
     """Raise MeshError if ``mesh`` cannot be used by the solver; return it otherwise.
 
-    mesh       : the wetted surface, solver frame (z down), normals into the fluid.
-    h          : water depth [m] (None or inf: deep water, no bottom checks).
-    tol        : geometric tolerance [m] (default 1e-9 × the mesh extent): how far a
-                 vertex may lie above z = 0 or off a symmetry plane.
-    keel_ratio : warn (AccuracyWarning) when a panel's diameter exceeds keel_ratio ×
-                 its distance to the bottom (h − its deepest z).
-
     Open edges are allowed only on the waterline z = 0 and on the planes y = 0 / x = 0
     declared in ``mesh.symmetry``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The wetted surface, solver frame (z down), normals into the fluid.
+    h : float, optional
+        Water depth [m] (None or inf: deep water, no bottom checks).
+    tol : float, optional
+        Geometric tolerance [m] (default 1e-9 × the mesh extent): how far a vertex may
+        lie above z = 0 or off a symmetry plane.
+    keel_ratio : float
+        Warn when a panel's diameter exceeds keel_ratio × its distance to the bottom
+        (h − its deepest z) [-], > 0.
+
+    Returns
+    -------
+    Mesh
+        ``mesh`` itself.
+
+    Raises
+    ------
+    MeshError
+        Naming the defect: not a Mesh, no panels, NaN/inf vertices, indices out of
+        range, zero-area panels, panels above z = 0, a body below the bottom, panels on
+        the wrong side of a declared symmetry plane, an open, non-manifold or
+        inconsistently oriented surface, or normals into the body.
+    InputError
+        For a bad ``h``, ``tol`` or ``keel_ratio``.
+
+    Warns
+    -----
+    AccuracyWarning
+        When the panels near the keel are too coarse for the keel–bottom gap (the
+        message gives the resolution that would do).
     """
     if not isinstance(mesh, Mesh):
         raise MeshError(f"mesh must be a shallowmass.mesh.Mesh, got {type(mesh).__name__}")
@@ -157,7 +194,18 @@ def _check_closed_and_oriented(mesh, tol):
 def keel_gap_ratio(mesh: Mesh, h: float) -> tuple[float, int]:
     """Worst ratio (panel diameter) / (h − deepest z of the panel) and its panel index.
 
-    inf when a panel touches the bottom (h/d = 1). h [m] finite.
+    Parameters
+    ----------
+    mesh : Mesh
+    h : float
+        Water depth [m], finite.
+
+    Returns
+    -------
+    ratio : float
+        The largest ratio [-]; inf when a panel touches the bottom (h/d = 1).
+    index : int
+        The panel where it occurs.
     """
     zmax = mesh.vertices[mesh.faces][:, :, 2].max(axis=1)
     gap = h - zmax
@@ -222,23 +270,40 @@ def _mirror_matches(mesh, k, tol, match="panels"):
 def detect_symmetry(mesh: Mesh, *, planes=("y", "x"), tol: float | None = None, match: str = "panels") -> Mesh:
     """The mesh reduced by every mirror symmetry it has among ``planes``.
 
-    planes : candidates, "y" (port/starboard, the plane y = 0) and/or "x" (fore/aft,
-             the plane x = 0 — only about x = 0 of the solver frame, so move the origin
-             to midship first).
-    tol    : distance [m] within which mirrored panel centroids must coincide (default
-             1e-6 × the mesh extent).
-    match  : "panels" (default): the panels themselves must be mirror images, so the
-             reduced mesh completes exactly the given one; "vertices": only the vertex
-             set must be symmetric, and the reduced mesh completes a body with the same
-             vertices whose other half is triangulated as the mirror of the kept half
-             (a change at the level of the discretisation error, for meshes whose
-             quads were split along non-mirrored diagonals).
-
     A plane is used only if the panel set is its own image (centroids, areas, normals)
     and no panel crosses the plane; the panels with y ≥ 0 (x ≥ 0) are kept, vertices
     within tol of the plane are snapped onto it, and ``symmetry`` records the plane.
-    Planes already in ``mesh.symmetry`` are kept. Returns ``mesh`` itself if nothing
-    is found.
+    Planes already in ``mesh.symmetry`` are kept.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    planes : tuple of str
+        Candidates, "y" (port/starboard, the plane y = 0) and/or "x" (fore/aft, the
+        plane x = 0 — only about x = 0 of the solver frame, so move the origin to
+        midship first).
+    tol : float, optional
+        Distance [m] within which mirrored panel centroids must coincide (default
+        1e-6 × the mesh extent), > 0.
+    match : {"panels", "vertices"}
+        "panels": the panels themselves must be mirror images, so the reduced mesh
+        completes exactly the given one; "vertices": only the vertex set must be
+        symmetric, and the reduced mesh completes a body with the same vertices whose
+        other half is triangulated as the mirror of the kept half (a change at the
+        level of the discretisation error, for meshes whose quads were split along
+        non-mirrored diagonals).
+
+    Returns
+    -------
+    Mesh
+        The reduced mesh, or ``mesh`` itself if no plane is found.
+
+    Raises
+    ------
+    MeshError
+        For an unknown ``match`` or plane.
+    InputError
+        For a bad ``tol``.
     """
     tol = 1e-6 * length_scale(mesh) if tol is None else check_range("tol", tol, 0.0, lo_open=True)
     if match not in ("panels", "vertices"):

@@ -16,6 +16,25 @@ def clip_to_wetted(mesh: Mesh, *, tol: float | None = None) -> Mesh:
     shared by both neighbours so the surface stays closed) and re-split into quads
     and triangles. Vertices within ``tol`` [m] of z = 0 (default 1e-9 × mesh extent) are
     snapped onto it. Symmetry is kept.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Solver frame (z down).
+    tol : float, optional
+        Snap distance [m] to z = 0 (default 1e-9 × the mesh extent), ≥ 0.
+
+    Returns
+    -------
+    Mesh
+        The wetted part, same symmetry and name.
+
+    Raises
+    ------
+    MeshError
+        When nothing of the mesh lies below the free surface.
+    InputError
+        For a negative or non-finite ``tol``.
     """
     tol = 1e-9 * length_scale(mesh) if tol is None else check_range("tol", tol, 0.0)
     v = mesh.vertices.copy()

@@ -21,8 +21,40 @@ def read_gdf(path, *, symmetry="auto", waterline: float = 0.0, wetted_only: bool
     symmetry planes with only x ≥ 0 / y ≥ 0 (file frame) stored; y ≥ 0 in the file is
     y ≤ 0 in the solver frame, so that half is mirrored to the starboard side (the
     stored Mesh then has y ≥ 0 and symmetry "y"). See the module docstring for the
-    frame conversion and the keywords (``symmetry``: "auto" keeps the file's flags,
-    or finds mirror symmetry when it has none; () returns the complete body).
+    frame conversion.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The .gdf file.
+    symmetry : "auto", tuple of str or ()
+        "auto": keep the file's ISX/ISY flags, or find mirror symmetry when it has
+        none; () the complete body; a tuple of planes (subset of ("y", "x")) that
+        must be present.
+    waterline : float
+        Height of the waterline in the file's frame [m] (0 for WAMIT and most
+        hydrodynamic meshes; the draft when the file puts the keel at z = 0).
+    wetted_only : bool
+        Cut off what lies above the waterline (:func:`clip_to_wetted`).
+    merge_tol : float, optional
+        Distance [m] within which vertices are merged (default 1e-6 × the mesh extent).
+    check : bool
+        Run :func:`shallowmass.mesh.check_mesh` on the result.
+    flip_normals : bool
+        Reverse every panel, for files numbered clockwise seen from the fluid.
+
+    Returns
+    -------
+    Mesh
+        The hull in the solver frame (z down), named after the file.
+
+    Raises
+    ------
+    MeshError
+        For an unreadable or corrupt file (naming it and what is wrong), a requested
+        symmetry the body does not have, or a mesh that fails :func:`check_mesh`.
+    InputError
+        For a bad keyword value (e.g. a non-finite ``waterline``).
     """
     path = Path(path)
     waterline = check_range("waterline", waterline)
@@ -64,6 +96,23 @@ def write_gdf(mesh: Mesh, path, *, ulen: float = 1.0, grav: float = GRAVITY, tit
 
     With symmetry "y" the stored starboard half (solver y ≥ 0) is written as the file's
     y ≥ 0 half (its mirror image), as WAMIT expects; :func:`read_gdf` inverts this.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    path : str or pathlib.Path
+        Destination (replaced atomically).
+    ulen : float
+        WAMIT's length scale ULEN [m] for the header, > 0.
+    grav : float
+        WAMIT's gravity GRAV [m/s²] for the header, > 0.
+    title : str, optional
+        First line (default: the mesh name).
+
+    Raises
+    ------
+    InputError
+        When ``mesh`` is not a Mesh or ``ulen``/``grav`` are not positive.
     """
     if not isinstance(mesh, Mesh):
         raise InputError(f"mesh must be a shallowmass.mesh.Mesh, got {type(mesh).__name__}")

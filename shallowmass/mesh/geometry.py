@@ -15,8 +15,17 @@ from .welding import canonical_faces, merge_close_vertices  # noqa: F401  (re-ex
 
 
 def triangles(mesh: Mesh) -> np.ndarray:
-    """(nt, 3) vertex indices: every panel split into (0,1,2) and (0,2,3), degenerate
-    triangles (a repeated vertex) dropped."""
+    """Every panel split into the triangles (0,1,2) and (0,2,3), degenerate ones dropped.
+
+    Parameters
+    ----------
+    mesh : Mesh
+
+    Returns
+    -------
+    numpy.ndarray of int
+        (nt, 3) vertex indices (triangles with a repeated vertex left out).
+    """
     f = mesh.faces
     t = np.concatenate([f[:, [0, 1, 2]], f[:, [0, 2, 3]]])
     keep = (t[:, 0] != t[:, 1]) & (t[:, 1] != t[:, 2]) & (t[:, 0] != t[:, 2])
@@ -24,11 +33,21 @@ def triangles(mesh: Mesh) -> np.ndarray:
 
 
 def enclosed_volume(mesh: Mesh) -> float:
-    """Volume [m^3] of the complete body (symmetry images included) enclosed by the
-    panels and the planes z = 0 (and y = 0, x = 0 when declared in ``mesh.symmetry``).
+    """Volume of the complete body enclosed by the panels and the planes z = 0, y = 0, x = 0.
 
-    Exact for the flat-triangle polyhedron; positive when the normals point out of the
-    body into the fluid, negative when the mesh is inverted.
+    The planes y = 0 and x = 0 close the surface only when declared in
+    ``mesh.symmetry``; symmetry images are included. Exact for the flat-triangle
+    polyhedron.
+
+    Parameters
+    ----------
+    mesh : Mesh
+
+    Returns
+    -------
+    float
+        Volume [m³]: positive when the normals point out of the body into the fluid,
+        negative when the mesh is inverted.
     """
     t = triangles(mesh)
     p = mesh.vertices[t]
@@ -37,13 +56,33 @@ def enclosed_volume(mesh: Mesh) -> float:
 
 
 def wetted_area(mesh: Mesh) -> float:
-    """Wetted surface area [m^2] of the complete body (symmetry images included)."""
+    """Wetted surface area of the complete body (symmetry images included).
+
+    Parameters
+    ----------
+    mesh : Mesh
+
+    Returns
+    -------
+    float
+        Area [m²].
+    """
     return float(mesh.areas.sum() * 2 ** len(mesh.symmetry))
 
 
 def directed_edges(mesh: Mesh) -> np.ndarray:
-    """(ne, 2) directed edges (v_from, v_to) of all panels, in panel order, with the
-    zero-length edges of triangles (repeated vertices) removed."""
+    """Directed edges (v_from, v_to) of all panels, in panel order.
+
+    Parameters
+    ----------
+    mesh : Mesh
+
+    Returns
+    -------
+    numpy.ndarray of int
+        (ne, 2) vertex indices; the zero-length edges of triangles (repeated
+        vertices) removed.
+    """
     f = mesh.faces
     e = np.stack([f, np.roll(f, -1, axis=1)], axis=-1).reshape(-1, 2)
     return e[e[:, 0] != e[:, 1]]
@@ -52,9 +91,19 @@ def directed_edges(mesh: Mesh) -> np.ndarray:
 def edge_use(mesh: Mesh):
     """Undirected edges and how they are used.
 
-    Returns (edges (k, 2) sorted pairs, count (k,), net (k,)) where ``count`` is the
-    number of panel sides on the edge and ``net`` the sum of +1 for each traversal
-    low→high and −1 for high→low (0 for a consistently oriented interior edge).
+    Parameters
+    ----------
+    mesh : Mesh
+
+    Returns
+    -------
+    edges : numpy.ndarray of int
+        (k, 2) vertex pairs, each sorted (low, high).
+    count : numpy.ndarray of int
+        (k,) number of panel sides on the edge (2 for an interior edge).
+    net : numpy.ndarray of int
+        (k,) sum of +1 for each traversal low→high and −1 for high→low (0 for a
+        consistently oriented interior edge).
     """
     e = directed_edges(mesh)
     lo, hi = np.minimum(e[:, 0], e[:, 1]), np.maximum(e[:, 0], e[:, 1])

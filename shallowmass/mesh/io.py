@@ -62,9 +62,49 @@ from .stl import read_stl, write_stl
 # ---- meshio -----------------------------------------------------------------------------
 def read_meshio(path, *, z_up: bool = True, waterline: float = 0.0, symmetry="auto", wetted_only: bool = True,
                 merge_tol: float | None = None, check: bool = True, flip_normals: bool = False) -> Mesh:
-    """Read any surface mesh format meshio knows (.obj, .ply, .off, .vtk, .vtu, .msh, ...)
-    using its triangle and quad cells; requires the optional extra ``shallowmass[mesh]``.
-    Keywords as :func:`read_stl`."""
+    """Read any surface mesh format meshio knows (.obj, .ply, .off, .vtk, .vtu, .msh, ...).
+
+    Its triangle and quad cells are used; requires the optional extra
+    ``shallowmass[mesh]``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The mesh file.
+    z_up : bool
+        True if the file's z axis points up; False if it is already in the solver
+        frame (then only ``waterline`` is subtracted from z).
+    waterline : float
+        Height of the waterline in the file's frame [m] (0 for WAMIT and most
+        hydrodynamic meshes; the draft when the file puts the keel at z = 0).
+    symmetry : "auto", tuple of str or ()
+        "auto": keep the file's own symmetry flags, else detect port/starboard and
+        fore/aft mirror symmetry and reduce; () the complete body; a tuple of planes
+        (subset of ("y", "x")) that must be present.
+    wetted_only : bool
+        Cut off what lies above the waterline (:func:`clip_to_wetted`).
+    merge_tol : float, optional
+        Distance [m] within which vertices are merged (default 1e-6 × the mesh extent).
+    check : bool
+        Run :func:`shallowmass.mesh.check_mesh` on the result.
+    flip_normals : bool
+        Reverse every panel, for files numbered clockwise seen from the fluid.
+
+    Returns
+    -------
+    Mesh
+        The hull in the solver frame (z down), named after the file.
+
+    Raises
+    ------
+    MissingDependencyError
+        When meshio is not installed.
+    MeshError
+        When meshio cannot read the file, it holds a volume mesh or no surface cells,
+        its points are 2-D, or the mesh fails :func:`check_mesh`.
+    InputError
+        For a bad keyword value.
+    """
     try:
         import meshio  # optional: imported only when a non-native format is read
     except ImportError:
@@ -98,17 +138,37 @@ def read_meshio(path, *, z_up: bool = True, waterline: float = 0.0, symmetry="au
 
 # ---- dispatch ---------------------------------------------------------------------------
 def read_mesh(path, *, symmetry="auto", **kwargs) -> Mesh:
-    """Read a hull mesh, choosing the reader by suffix: .gdf → :func:`read_gdf`,
-    .stl → :func:`read_stl`, .csv → a table of offsets meshed by
-    :func:`shallowmass.mesh.offsets.offsets_mesh` (keywords draft, n_x, n_girth,
+    """Read a hull mesh, choosing the reader by the file's suffix.
+
+    .gdf → :func:`read_gdf`, .stl → :func:`read_stl`, .csv → a table of offsets meshed
+    by :func:`shallowmass.mesh.offsets.offsets_mesh` (keywords draft, n_x, n_girth,
     grading_x, grading_girth), anything else → :func:`read_meshio`.
 
-    symmetry : "auto" (use the file's symmetry flags, else detect port/starboard and
-               fore/aft mirror symmetry panel by panel and reduce), () for the complete
-               body, or a tuple of planes that must be present (checked on the vertex
-               set only, so a mesh split into triangles along non-mirrored diagonals
-               is still reduced: the kept half and its image replace the other half). Other keywords (waterline, z_up,
-               wetted_only, merge_tol, check) go to the reader.
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        An existing file.
+    symmetry : "auto", tuple of str or ()
+        "auto" (use the file's symmetry flags, else detect port/starboard and fore/aft
+        mirror symmetry panel by panel and reduce), () for the complete body, or a
+        tuple of planes that must be present (checked on the vertex set only, so a
+        mesh split into triangles along non-mirrored diagonals is still reduced: the
+        kept half and its image replace the other half).
+    **kwargs
+        Passed to the reader (waterline [m], z_up, wetted_only, merge_tol [m], check,
+        flip_normals; for .csv draft [m], n_x, n_girth, grading_x, grading_girth).
+
+    Returns
+    -------
+    Mesh
+        The hull in the solver frame (z down).
+
+    Raises
+    ------
+    InputError
+        When ``path`` is not an existing file, or ``z_up=False`` for a .gdf.
+    MeshError
+        From the reader, for a corrupt file or an unusable mesh.
     """
     path = Path(path)
     if not path.is_file():
@@ -128,7 +188,13 @@ def read_mesh(path, *, symmetry="auto", **kwargs) -> Mesh:
 
 def _read_offsets_mesh(path, *, symmetry="auto", draft=None, n_x=40, n_girth=16, check=True, **mesh_kw):
     """A table of offsets (.csv, layout of shallowmass.mesh.offsets.read_offsets_csv)
-    meshed by offsets_mesh: starboard half, symmetry ("y",)."""
+    meshed by offsets_mesh: starboard half, symmetry ("y",).
+
+    Raises
+    ------
+    InputError
+        For keywords offsets tables do not take.
+    """
     from .offsets import offsets_mesh, read_offsets_csv
 
     bad = set(mesh_kw) - {"grading_x", "grading_girth"}
@@ -143,8 +209,28 @@ def _read_offsets_mesh(path, *, symmetry="auto", draft=None, n_x=40, n_girth=16,
 
 
 def write_mesh(mesh: Mesh, path, **kwargs) -> None:
-    """Write ``mesh`` by suffix: .gdf → :func:`write_gdf`, .stl → :func:`write_stl`,
-    anything else → :func:`write_meshio` (needs the extra ``shallowmass[mesh]``)."""
+    """Write ``mesh``, choosing the writer by the suffix of ``path``.
+
+    .gdf → :func:`write_gdf`, .stl → :func:`write_stl`, anything else →
+    :func:`write_meshio` (needs the extra ``shallowmass[mesh]``).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    path : str or pathlib.Path
+        Destination (replaced atomically).
+    **kwargs
+        Passed to the writer (e.g. binary, z_up, ulen [m], grav [m/s²], title).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    InputError
+        When ``path`` has no suffix, or from the writer.
+    """
     suffix = Path(path).suffix.lower()
     if suffix == ".gdf":
         return write_gdf(mesh, path, **kwargs)
@@ -156,10 +242,27 @@ def write_mesh(mesh: Mesh, path, **kwargs) -> None:
 
 
 def write_meshio(mesh: Mesh, path, *, z_up: bool = True) -> None:
-    """Write the complete body (images included) in any format meshio writes (chosen
-    by the suffix: .obj, .ply, .vtk, .vtu, .off, ...), z up unless ``z_up=False``,
-    atomically (meshio writes a temporary file in the same directory, then os.replace).
-    Quads are written as quad cells, triangles (a repeated corner) as triangle cells."""
+    """Write the complete body in any format meshio writes, chosen by the suffix.
+
+    (.obj, .ply, .vtk, .vtu, .off, ...), atomically (meshio writes a temporary file in
+    the same directory, then os.replace). Quads are written as quad cells, triangles
+    (a repeated corner) as triangle cells; symmetry images are included.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    path : str or pathlib.Path
+        Destination (replaced atomically).
+    z_up : bool
+        Write z up (the file convention) or in the solver frame.
+
+    Raises
+    ------
+    MissingDependencyError
+        When meshio is not installed.
+    InputError
+        When ``mesh`` is not a Mesh or meshio cannot write the suffix.
+    """
     try:
         import meshio
     except ImportError:

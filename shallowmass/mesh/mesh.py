@@ -66,7 +66,7 @@ class Mesh:
     vertices : array_like
         (nv, 3) vertex coordinates [m] in the solver frame (x forward, y starboard,
         z down; the free surface is z = 0).
-    faces : array_like
+    faces : array_like of int
         (nf, 4) or (nf, 3) integer vertex indices, counter-clockwise seen from the
         fluid (so the right-hand normal points into the fluid); a triangle is stored
         with its last vertex repeated.
@@ -169,6 +169,21 @@ class Mesh:
         Corners (0,1,2,3) become (0,3,2,1): the orientation is restored and every panel
         keeps its first corner and its 0-2 diagonal, so the image of a warped quad is the
         exact mirror of it (same centroid, area and enclosed volume, mirrored).
+
+        Parameters
+        ----------
+        plane : {"y", "x"}
+            The mirror plane.
+
+        Returns
+        -------
+        Mesh
+            The mirrored panels (normals still into the fluid), same name.
+
+        Raises
+        ------
+        InputError
+            For another ``plane``.
         """
         if plane not in SYMMETRIES:
             raise InputError(f"plane = {plane!r} is not valid; expected one of {SYMMETRIES}")
@@ -204,7 +219,13 @@ class Mesh:
         return float(np.sum(m.centroids[:, 2] * m.normals[:, 2] * m.areas))
 
     def generalized_normals(self) -> np.ndarray:
-        """(nf, 6) generalised normals n_1..n_6 (paper 3.7) at the panel centroids."""
+        """Generalised normals n_1..n_6 (paper 3.7) at the panel centroids.
+
+        Returns
+        -------
+        numpy.ndarray
+            (nf, 6): n_1..n_3 [-] (the unit normal), n_4..n_6 = x × n [m].
+        """
         x, y, z = self.centroids.T
         nx, ny, nz = self.normals.T
         return np.stack([nx, ny, nz, y * nz - z * ny, z * nx - x * nz, x * ny - y * nx], axis=1)

@@ -48,15 +48,48 @@ def _read_stl_triangles(path) -> np.ndarray:
 
 def read_stl(path, *, z_up: bool = True, waterline: float = 0.0, symmetry="auto", wetted_only: bool = True,
              merge_tol: float | None = None, check: bool = True, flip_normals: bool = False) -> Mesh:
-    """Read an ascii or binary STL (own reader; duplicate vertices merged within
-    ``merge_tol`` [m], default 1e-6 × mesh extent, since STL repeats every corner).
+    """Read an ascii or binary STL file (own reader, no extra dependency).
 
-    z_up      : True (default) if the file's z axis points up (converted as in the
-                module docstring); False if the file is already in the solver frame
-                (z down, y starboard), then only ``waterline`` is subtracted from z.
-    waterline : z of the waterline in the file's frame [m].
-    Triangles are kept as triangles. Facet normals in the file are ignored; the vertex
-    order (counter-clockwise seen from outside) defines the orientation.
+    Duplicate vertices are merged (STL repeats every corner). Triangles are kept as
+    triangles. Facet normals in the file are ignored; the vertex order
+    (counter-clockwise seen from outside) defines the orientation.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The .stl file.
+    z_up : bool
+        True if the file's z axis points up (converted as in shallowmass.mesh.io);
+        False if the file is already in the solver frame (z down, y starboard), then
+        only ``waterline`` is subtracted from z.
+    waterline : float
+        Height of the waterline in the file's frame [m] (0 for WAMIT and most
+        hydrodynamic meshes; the draft when the file puts the keel at z = 0).
+    symmetry : "auto", tuple of str or ()
+        "auto": keep the file's own symmetry flags, else detect port/starboard and
+        fore/aft mirror symmetry and reduce; () the complete body; a tuple of planes
+        (subset of ("y", "x")) that must be present.
+    wetted_only : bool
+        Cut off what lies above the waterline (:func:`clip_to_wetted`).
+    merge_tol : float, optional
+        Distance [m] within which vertices are merged (default 1e-6 × the mesh extent).
+    check : bool
+        Run :func:`shallowmass.mesh.check_mesh` on the result.
+    flip_normals : bool
+        Reverse every panel, for files numbered clockwise seen from the fluid.
+
+    Returns
+    -------
+    Mesh
+        The hull in the solver frame (z down), named after the file.
+
+    Raises
+    ------
+    MeshError
+        For an unreadable or corrupt file (naming it and what is wrong), a requested
+        symmetry the body does not have, or a mesh that fails :func:`check_mesh`.
+    InputError
+        For a bad keyword value (e.g. a non-finite ``waterline``).
     """
     path = Path(path)
     waterline = check_range("waterline", waterline)
@@ -69,8 +102,24 @@ def read_stl(path, *, z_up: bool = True, waterline: float = 0.0, symmetry="auto"
 
 
 def write_stl(mesh: Mesh, path, *, binary: bool = True, z_up: bool = True) -> None:
-    """Write the complete body (symmetry images included, STL has no symmetry) as
-    triangles, z up unless ``z_up=False``, atomically. Binary STL stores float32."""
+    """Write the complete body as triangles, atomically (STL has no symmetry).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Symmetry images are included in the file.
+    path : str or pathlib.Path
+        Destination (replaced atomically).
+    binary : bool
+        Binary STL (float32 coordinates) or ascii (17 significant digits).
+    z_up : bool
+        Write z up (the file convention) or in the solver frame.
+
+    Raises
+    ------
+    InputError
+        When ``mesh`` is not a Mesh.
+    """
     if not isinstance(mesh, Mesh):
         raise InputError(f"mesh must be a shallowmass.mesh.Mesh, got {type(mesh).__name__}")
     # Triangulate the stored part first, then add the images: the images then have

@@ -18,7 +18,7 @@ def merge_close_vertices(vertices, faces, tol):
     ----------
     vertices : array_like
         (nv, 3) vertex coordinates [m].
-    faces : array_like
+    faces : array_like of int
         (nf, k) integer vertex indices of the panels.
     tol : float
         Merge distance [m]; 0 merges exact duplicates only.
@@ -28,7 +28,7 @@ def merge_close_vertices(vertices, faces, tol):
     vertices : numpy.ndarray
         (nv', 3) the kept vertices [m]; a merged group takes the coordinates of its
         lowest-index member, and the order of first members is kept.
-    faces : numpy.ndarray
+    faces : numpy.ndarray of int
         (nf, k) the panels renumbered to them.
     """
     from scipy.sparse import coo_matrix  # here, not at the top: CLI start-up
@@ -64,12 +64,12 @@ def canonical_faces(faces):
 
     Parameters
     ----------
-    faces : array_like
+    faces : array_like of int
         (nf, 3) or (nf, 4) integer vertex indices.
 
     Returns
     -------
-    faces : numpy.ndarray
+    faces : numpy.ndarray of int
         (nf', 4) the panels with at least 3 distinct corners, in their order.
     dropped : list of int
         Indices of the input panels with fewer than 3 distinct corners.
