@@ -56,6 +56,18 @@ DOCUMENTED_MODULES = (
     "shallowmass.bem.images",
     "shallowmass.bem._assembly_numpy",
     "shallowmass.bem._kernel_numpy",
+    "shallowmass.mesh.mesh",
+    "shallowmass.mesh.welding",
+    "shallowmass.mesh.geometry",
+    "shallowmass.mesh.checks",
+    "shallowmass.mesh.clip",
+    "shallowmass.mesh.gdf",
+    "shallowmass.mesh.stl",
+    "shallowmass.mesh.io",
+    "shallowmass.mesh.offsets",
+    "shallowmass.mesh.tanker",
+    "shallowmass.mesh.bodies",
+    "shallowmass.mesh._pipeline",
 )
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]

@@ -70,10 +70,26 @@ def _check_symmetry(symmetry):
 
 
 def alpha_grid(n_alpha: int, grading: float = DEFAULT_GRADING[0], refine_keel: float = 0.0) -> np.ndarray:
-    """Polar angles α_0 = 0 < … < α_M = π/2 [rad] (M = ``n_alpha`` panels).
+    """Polar angles α_0 = 0 < … < α_M = π/2 (M = ``n_alpha`` panels).
 
-    grading     : g ∈ [0, 1], weight of the map that clusters panels at the waterline.
-    refine_keel : k ∈ [0, 1], weight of the map that clusters panels at the keel point.
+    Parameters
+    ----------
+    n_alpha : int
+        Panels from the keel point to the waterline, ≥ 1.
+    grading : float
+        Weight g [-] in [0, 1] of the map that clusters panels at the waterline.
+    refine_keel : float
+        Weight k [-] in [0, 1] of the map that clusters panels at the keel point.
+
+    Returns
+    -------
+    numpy.ndarray
+        (M + 1,) angles [rad], exactly 0 and π/2 at the ends.
+
+    Raises
+    ------
+    InputError
+        For a count or weight out of range.
     """
     m = _check_int("n_alpha", n_alpha, 1)
     g = check_range("grading (alpha)", grading, 0.0, 1.0)
@@ -86,10 +102,25 @@ def alpha_grid(n_alpha: int, grading: float = DEFAULT_GRADING[0], refine_keel: f
 
 
 def beta_grid(n_beta: int, grading: float = DEFAULT_GRADING[1]) -> np.ndarray:
-    """Azimuths β_0 = 0 < … < β_N = π [rad] over the starboard half (N = ``n_beta`` panels).
+    """Azimuths β_0 = 0 < … < β_N = π over the starboard half (N = ``n_beta`` panels).
 
-    grading : weight in [0, 1] of the cosine map that clusters panels at β = 0 and π
-              (the ends x = ±a). The grid is symmetric about π/2.
+    Parameters
+    ----------
+    n_beta : int
+        Panels over [0, π], ≥ 1.
+    grading : float
+        Weight [-] in [0, 1] of the cosine map that clusters panels at β = 0 and π
+        (the ends x = ±a).
+
+    Returns
+    -------
+    numpy.ndarray
+        (N + 1,) azimuths [rad], symmetric about π/2 (exactly π/2 for even N).
+
+    Raises
+    ------
+    InputError
+        For a count or weight out of range.
     """
     n = _check_int("n_beta", n_beta, 1)
     g = check_range("grading (beta)", grading, 0.0, 1.0)
@@ -117,18 +148,37 @@ def ellipsoid(
 ) -> Mesh:
     """Panel mesh of the wetted half (0 ≤ z ≤ c) of the ellipsoid (x/a)²+(y/b)²+(z/c)² = 1.
 
-    a, b, c     : half-length (x), half-beam (y) and draft (z, downward) [m], all > 0.
-    n_alpha     : panels from the keel point (α = 0) to the waterline (α = π/2).
-    n_beta      : panels over the starboard half β ∈ [0, π] (the paper's N). The
-                  complete body has n_alpha·2·n_beta panels.
-    symmetry    : () for the complete body, ("y",) for y ≥ 0 only (β ∈ [0, π]),
-                  ("y", "x") for the quadrant x ≥ 0, y ≥ 0 (β ∈ [0, π/2], n_beta even),
-                  ("x",) for x ≥ 0 (β ∈ [−π/2, π/2], n_beta even).
-    grading     : float g (waterline grading in α, the β grading then takes its
-                  default) or a pair (g_alpha, g_beta), each in [0, 1]; see the module
-                  docstring.
-    refine_keel : k ∈ [0, 1], extra clustering of α toward the keel point.
-    name        : label of the mesh (default "ellipsoid(a,b,c)").
+    Parameters
+    ----------
+    a, b, c : float
+        Half-length (x), half-beam (y) and draft (z, downward) [m], all > 0.
+    n_alpha : int
+        Panels from the keel point (α = 0) to the waterline (α = π/2), ≥ 1.
+    n_beta : int
+        Panels over the starboard half β ∈ [0, π] (the paper's N), ≥ 2. The complete
+        body has n_alpha·2·n_beta panels.
+    symmetry : tuple of str
+        () for the complete body, ("y",) for y ≥ 0 only (β ∈ [0, π]), ("y", "x") for
+        the quadrant x ≥ 0, y ≥ 0 (β ∈ [0, π/2], n_beta even), ("x",) for x ≥ 0
+        (β ∈ [−π/2, π/2], n_beta even).
+    grading : float or tuple of float
+        g [-] (waterline grading in α, the β grading then takes its default) or a pair
+        (g_alpha, g_beta), each in [0, 1]; see the module docstring.
+    refine_keel : float
+        Extra clustering of α toward the keel point [-], in [0, 1].
+    name : str, optional
+        Label of the mesh (default "ellipsoid(a,b,c)").
+
+    Returns
+    -------
+    Mesh
+        Vertices on the exact surface, solver frame (z down), keel point at z = c.
+
+    Raises
+    ------
+    InputError
+        For a non-positive axis, a count, grading or symmetry out of range, or an odd
+        n_beta with symmetry "x".
     """
     a = check_range("a", a, 0.0, lo_open=True)
     b = check_range("b", b, 0.0, lo_open=True)
@@ -199,7 +249,24 @@ def _surface_mesh(a, b, c, alpha, beta, periodic, sym, name) -> Mesh:
 
 
 def sphere(r: float, **kwargs) -> Mesh:
-    """Wetted hemisphere of radius r [m] (keel at z = r); keywords as :func:`ellipsoid`."""
+    """Wetted hemisphere of radius r (keel at z = r).
+
+    Parameters
+    ----------
+    r : float
+        Radius [m], > 0.
+    **kwargs
+        As :func:`ellipsoid` (n_alpha, n_beta, symmetry, grading, refine_keel, name).
+
+    Returns
+    -------
+    Mesh
+
+    Raises
+    ------
+    InputError
+        For r ≤ 0, or from :func:`ellipsoid`.
+    """
     r = check_range("r", r, 0.0, lo_open=True)
     kwargs.setdefault("name", f"sphere({r:g})")
     return ellipsoid(r, r, r, **kwargs)
@@ -208,8 +275,23 @@ def sphere(r: float, **kwargs) -> Mesh:
 def spheroid(a: float, r: float, **kwargs) -> Mesh:
     """Wetted half of the prolate (a > r) or oblate spheroid with axis along x.
 
-    a : half-length along x [m]; r : radius of the circular sections (beam = draft) [m].
-    Keywords as :func:`ellipsoid`.
+    Parameters
+    ----------
+    a : float
+        Half-length along x [m], > 0.
+    r : float
+        Radius of the circular sections (half-beam = draft) [m], > 0.
+    **kwargs
+        As :func:`ellipsoid` (n_alpha, n_beta, symmetry, grading, refine_keel, name).
+
+    Returns
+    -------
+    Mesh
+
+    Raises
+    ------
+    InputError
+        For a ≤ 0 or r ≤ 0, or from :func:`ellipsoid`.
     """
     a = check_range("a", a, 0.0, lo_open=True)
     r = check_range("r", r, 0.0, lo_open=True)
@@ -255,10 +337,28 @@ def _quarter_ellipse_arc(p: float, q: float) -> float:
 
 
 def panel_counts(a: float, b: float, c: float, resolution) -> tuple[int, int]:
-    """(n_alpha, n_beta) for resolution N: about N² panels per quadrant, split between α
-    and β in proportion to the quarter arc lengths (so panels stay near-square on long
-    bodies). n_beta (over [0, π]) is always even. ``resolution``: int ≥ 2 or a name in
-    NAMED_RESOLUTIONS."""
+    """Panel counts (n_alpha, n_beta) of an ellipsoid mesh at resolution N.
+
+    About N² panels per quadrant, split between α and β in proportion to the quarter
+    arc lengths (so panels stay near-square on long bodies).
+
+    Parameters
+    ----------
+    a, b, c : float
+        Half-length, half-beam and draft [m], > 0.
+    resolution : int or str
+        N ≥ 2, or a name in NAMED_RESOLUTIONS ("coarse", "default", "fine", ...).
+
+    Returns
+    -------
+    tuple of int
+        (n_alpha, n_beta); n_beta (over [0, π]) is always even.
+
+    Raises
+    ------
+    InputError
+        For an unknown name, N < 2 or a non-positive axis.
+    """
     if isinstance(resolution, str):
         if resolution not in NAMED_RESOLUTIONS:
             raise InputError(f"resolution = {resolution!r} is not valid; expected an integer >= 2 "
@@ -281,8 +381,27 @@ def ellipsoid_mesh(a: float, b: float, c: float, resolution="default", *, symmet
 
     About N² panels per quadrant (N = 22, "default", gives ~484 per quadrant, ~968 with
     symmetry ("y",)); see :func:`panel_counts`. The solver's own choice for the paper's
-    ellipsoids (shallowmass.bem.ellipsoid) may bias the split and the grading further. Other keywords (grading, refine_keel, name) go to
-    :func:`ellipsoid`. a, b, c [m].
+    ellipsoids (shallowmass.bem.ellipsoid) may bias the split and the grading further.
+
+    Parameters
+    ----------
+    a, b, c : float
+        Half-length, half-beam and draft [m], > 0.
+    resolution : int or str
+        N ≥ 2 or a named resolution (:func:`panel_counts`).
+    symmetry : tuple of str
+        As :func:`ellipsoid`.
+    **kwargs
+        grading, refine_keel, name for :func:`ellipsoid`.
+
+    Returns
+    -------
+    Mesh
+
+    Raises
+    ------
+    InputError
+        From :func:`panel_counts` or :func:`ellipsoid`.
     """
     n_alpha, n_beta = panel_counts(a, b, c, resolution)
     return ellipsoid(a, b, c, n_alpha=n_alpha, n_beta=n_beta, symmetry=symmetry, **kwargs)
@@ -290,12 +409,36 @@ def ellipsoid_mesh(a: float, b: float, c: float, resolution="default", *, symmet
 
 def keel_resolution(a: float, b: float, c: float, h: float, *, keel_ratio: float | None = None,
                     symmetry=("y",), n_max: int = 256, **kwargs) -> int:
-    """Smallest resolution N of :func:`ellipsoid_mesh` whose panels near the keel pass
-    the keel–bottom gap criterion of :func:`shallowmass.mesh.checks.check_mesh`
-    (panel diameter ≤ keel_ratio × distance to the bottom).
+    """Smallest resolution N of :func:`ellipsoid_mesh` that passes the keel–bottom gap test.
 
-    a, b, c [m]; h : depth [m] > c. Other keywords (grading, refine_keel) as
-    :func:`ellipsoid`. Raises InputError if even ``n_max`` does not suffice.
+    The criterion is that of :func:`shallowmass.mesh.checks.check_mesh`: panel
+    diameter ≤ keel_ratio × distance to the bottom.
+
+    Parameters
+    ----------
+    a, b, c : float
+        Half-length, half-beam and draft [m], > 0.
+    h : float
+        Water depth [m], > c.
+    keel_ratio : float, optional
+        Largest panel diameter over its gap to the bottom [-] (default
+        checks.KEEL_RATIO).
+    symmetry : tuple of str
+        As :func:`ellipsoid`.
+    n_max : int
+        Largest N tried.
+    **kwargs
+        grading, refine_keel for :func:`ellipsoid`.
+
+    Returns
+    -------
+    int
+        N ≥ 2.
+
+    Raises
+    ------
+    InputError
+        For h ≤ c, a bad keel_ratio, or when even ``n_max`` does not suffice.
     """
     from .checks import KEEL_RATIO, keel_gap_ratio
 

@@ -69,8 +69,32 @@ def _increasing(name, a):
 class Offsets:
     """Table of offsets of a hull with port/starboard symmetry (see the module docstring).
 
-    x [m] (ni,), heights [m] (nk,) above the keel, half_breadths [m] (ni, nk) ≥ 0,
-    draft [m] in (0, heights[-1]] (None: heights[-1]), name a label.
+    Parameters
+    ----------
+    x : array_like
+        (ni,) stations [m], strictly increasing from aft to fore.
+    heights : array_like
+        (nk,) waterlines above the keel [m], strictly increasing, heights[0] = 0.
+    half_breadths : array_like
+        (ni, nk) half-breadths y(x_i, height_k) [m], ≥ 0.
+    draft : float, optional
+        Draft d [m] in (0, heights[-1]] (default heights[-1]).
+    name : str
+        Label carried into meshes and results.
+
+    Attributes
+    ----------
+    length : float
+        Length between the first and last station [m].
+    breadth : float
+        Largest breadth over the wetted part [m].
+
+    Raises
+    ------
+    InputError
+        Naming the field and the offending entry for non-numeric or non-finite values,
+        wrong shapes, non-increasing stations or heights, heights[0] ≠ 0, negative
+        half-breadths, a draft outside (0, heights[-1]] or an all-zero table.
     """
 
     x: np.ndarray
@@ -109,9 +133,27 @@ class Offsets:
         return float(self.x[-1] - self.x[0])
 
     def half_breadth(self, x, height) -> np.ndarray:
-        """Interpolated half-breadths [m] on the grid x (nx,) × height (nh,) → (nx, nh):
-        PCHIP along x for every table waterline, then along the height. Both within
-        the table (x[0] ≤ x ≤ x[-1], 0 ≤ height ≤ heights[-1])."""
+        """Interpolated half-breadths on the grid x × height.
+
+        PCHIP along x for every table waterline, then along the height.
+
+        Parameters
+        ----------
+        x : array_like
+            (nx,) stations [m], x[0] ≤ x ≤ x[-1] of the table.
+        height : array_like
+            (nh,) heights above the keel [m], 0 ≤ height ≤ heights[-1].
+
+        Returns
+        -------
+        numpy.ndarray
+            (nx, nh) half-breadths [m], ≥ 0.
+
+        Raises
+        ------
+        InputError
+            For points outside the table.
+        """
         x = np.atleast_1d(np.asarray(x, float))
         height = np.atleast_1d(np.asarray(height, float))
         for nm, v, lo, hi in (("x", x, self.x[0], self.x[-1]), ("height", height, 0.0, self.heights[-1])):
@@ -132,10 +174,22 @@ class Offsets:
         return float(2.0 * max(below, at_d))
 
     def volume(self, n_gauss: int = 8) -> float:
-        """Displaced volume [m^3] of the spline surface below the draft, 2 ∫∫ y dh dx: the
-        integral over the height exactly (the PCHIP is piecewise cubic), along x by
+        """Displaced volume of the spline surface below the draft, 2 ∫∫ y dh dx.
+
+        The integral over the height is exact (the PCHIP is piecewise cubic), along x
         Gauss–Legendre with ``n_gauss`` points per station interval (the integrand is
-        smooth inside each). A reference independent of the panel mesh."""
+        smooth inside each). A reference independent of the panel mesh.
+
+        Parameters
+        ----------
+        n_gauss : int
+            Gauss points per station interval, 1..64.
+
+        Returns
+        -------
+        float
+            Volume [m³].
+        """
         t, w = np.polynomial.legendre.leggauss(int(check_range("n_gauss", n_gauss, 1, 64)))
         a, b = self.x[:-1, None], self.x[1:, None]
         xs = (0.5 * (b - a) * (t[None, :] + 1.0) + a).ravel()
@@ -198,11 +252,31 @@ def offsets_mesh(offsets: Offsets, *, n_x: int = 40, n_girth: int = 16, grading_
                  grading_girth: float = 0.3, name: str | None = None) -> Mesh:
     """Starboard-half panel mesh (symmetry ("y",)) of the wetted hull below the draft.
 
-    n_x           : panels along the length (stations n_x + 1, table ends included).
-    n_girth       : panels along each section's girth, keel to waterline.
-    grading_x     : weight in [0, 1] of the cosine map clustering stations at both ends.
-    grading_girth : weight in [0, 1] of the sine map clustering girth points at the waterline.
-    Panels: n_x·n_girth hull quads (+ transom panels at an end with breadth).
+    Parameters
+    ----------
+    offsets : Offsets
+        The table.
+    n_x : int
+        Panels along the length (stations n_x + 1, table ends included), ≥ 1.
+    n_girth : int
+        Panels along each section's girth, keel to waterline, ≥ 1.
+    grading_x : float
+        Weight [-] in [0, 1] of the cosine map clustering stations at both ends.
+    grading_girth : float
+        Weight [-] in [0, 1] of the sine map clustering girth points at the waterline.
+    name : str, optional
+        Mesh name (default the table's).
+
+    Returns
+    -------
+    Mesh
+        n_x·n_girth hull quads (+ transom panels at an end with breadth), symmetry
+        ("y",), solver frame (z down from the waterline).
+
+    Raises
+    ------
+    InputError
+        When ``offsets`` is not an Offsets table or a keyword is out of range.
     """
     if not isinstance(offsets, Offsets):
         raise InputError(f"offsets must be an Offsets table, got {type(offsets).__name__}")
@@ -274,8 +348,26 @@ def read_offsets_csv(path, *, draft: float | None = None, name: str | None = Non
         -160.0, 0.0, 0.0, 0.0, ...   <- station x [m], then the half-breadths [m] at those heights
         ...
 
-    Rows from aft to fore. ``draft`` [m] as in :class:`Offsets` (default: last height).
-    Raises InputError naming the line for non-numeric cells, ragged rows or bad values.
+    Rows from aft to fore.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The CSV file.
+    draft : float, optional
+        Draft [m] as in :class:`Offsets` (default: the last height).
+    name : str, optional
+        Table name (default the file's stem).
+
+    Returns
+    -------
+    Offsets
+
+    Raises
+    ------
+    InputError
+        Naming the line for a non-text file, too few rows, non-numeric cells, ragged
+        rows or bad values.
     """
     path = Path(path)
     try:
@@ -321,7 +413,14 @@ def _is_float(s):
 
 
 def write_offsets_csv(offsets: Offsets, path) -> None:
-    """Write ``offsets`` in the layout of :func:`read_offsets_csv` (full precision, atomically)."""
+    """Write ``offsets`` in the layout of :func:`read_offsets_csv` (full precision, atomically).
+
+    Parameters
+    ----------
+    offsets : Offsets
+    path : str or pathlib.Path
+        Destination (replaced atomically).
+    """
     out = [f"# offsets {offsets.name}: x [m] by rows, heights above keel [m] by columns, "
            f"half-breadths [m]; draft {offsets.draft!r} m"]
     out.append(",".join(["x"] + [repr(float(h)) for h in offsets.heights]))

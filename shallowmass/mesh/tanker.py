@@ -14,25 +14,56 @@ from .offsets import Offsets
 
 
 def section_coefficient(n: float) -> float:
-    """Area of the quarter superellipse (y/b)^n + (1 − h/d)^n ≤ 1 over b·d:
-    Γ(1 + 1/n)² / Γ(1 + 2/n) (π/4 for n = 2, → 1 as n → ∞)."""
+    """Area of the quarter superellipse (y/b)^n + (1 − h/d)^n ≤ 1 over b·d.
+
+    Parameters
+    ----------
+    n : float
+        Superellipse exponent [-], > 0.
+
+    Returns
+    -------
+    float
+        Γ(1 + 1/n)² / Γ(1 + 2/n) [-] (π/4 for n = 2, → 1 as n → ∞).
+    """
     return float(gamma(1.0 + 1.0 / n) ** 2 / gamma(1.0 + 2.0 / n))
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class TankerForm:
-    """The solved parameters of :func:`kvlcc2_like` (all lengths [m], x from midship)."""
+    """The solved parameters of :func:`kvlcc2_like` (x from midship).
+
+    Parameters
+    ----------
+    L, B, d : float
+        Length between perpendiculars, beam and draft [m].
+    Cb, Cm : float
+        Block and midship-section coefficients [-].
+    lcb : float
+        Longitudinal centre of buoyancy [m], forward of midship positive.
+    entrance, run : float
+        Lengths of the fine bow and stern regions [m].
+    n_mid, n_end : float
+        Superellipse exponents of the midship and end sections [-].
+    waterline_exponent : float
+        m of the waterline ends 1 − ξ^m [-].
+
+    Attributes
+    ----------
+    parallel_middle_body : float
+        Its length [m].
+    """
 
     L: float
     B: float
     d: float
     Cb: float
     Cm: float
-    lcb: float  # longitudinal centre of buoyancy [m], forward of midship positive
-    entrance: float  # length of the fine bow region [m]
-    run: float  # length of the fine stern region [m]
-    n_mid: float  # superellipse exponent of the midship section
-    n_end: float  # exponent at the ends
+    lcb: float
+    entrance: float
+    run: float
+    n_mid: float
+    n_end: float
     waterline_exponent: float
 
     @property
@@ -49,7 +80,20 @@ class TankerForm:
         return xi, n
 
     def half_breadth(self, x, height) -> np.ndarray:
-        """Exact half-breadth [m] of the form: (B/2)(1 − ξ^m)[1 − (1 − h/d)^n]^(1/n)."""
+        """Exact half-breadth of the form, (B/2)(1 − ξ^m)[1 − (1 − h/d)^n]^(1/n).
+
+        Parameters
+        ----------
+        x : array_like
+            Stations [m] in [−L/2, L/2].
+        height : array_like
+            Heights above the keel [m], broadcast with x.
+
+        Returns
+        -------
+        numpy.ndarray
+            Half-breadths [m], ≥ 0 (0 above no breadth).
+        """
         xi, n = self._xi_n(x)
         height = np.asarray(height, float)
         w = 1.0 - xi ** self.waterline_exponent
@@ -71,10 +115,34 @@ def tanker_form(L: float = 320.0, B: float = 58.0, d: float = 20.8, Cb: float = 
                 lcb: float = 0.0348, waterline_exponent: float = 2.0, end_section_exponent: float = 2.0) -> TankerForm:
     """Solve the entrance and run lengths of the tanker form for the requested C_b and LCB.
 
-    L, B, d [m]; Cb, Cm block and midship coefficients; lcb [fraction of L, forward of
-    midship positive]; waterline_exponent m (ends of the waterline 1 − ξ^m);
-    end_section_exponent n at the ends (2: elliptic sections). The C_b equation is
-    linear in entrance + run, the LCB equation is then solved for the split.
+    The C_b equation is linear in entrance + run, the LCB equation is then solved for
+    the split.
+
+    Parameters
+    ----------
+    L, B, d : float
+        Length, beam and draft [m], > 0.
+    Cb : float
+        Block coefficient [-], between the all-fine form's and Cm.
+    Cm : float
+        Midship-section coefficient [-] in [0.8, 1).
+    lcb : float
+        Longitudinal centre of buoyancy [-] as a fraction of L, forward of midship
+        positive, in [−0.1, 0.1].
+    waterline_exponent : float
+        m of the waterline ends 1 − ξ^m [-], in [1, 10].
+    end_section_exponent : float
+        Superellipse exponent n at the ends [-] (2: elliptic sections), in [1.5, 10].
+
+    Returns
+    -------
+    TankerForm
+
+    Raises
+    ------
+    InputError
+        For a value out of range, a Cm whose midship exponent is not above the end
+        exponent, or an LCB this form cannot reach with this Cb.
     """
     L = check_range("L", L, 0.0, lo_open=True)
     B = check_range("B", B, 0.0, lo_open=True)
@@ -108,10 +176,9 @@ def tanker_form(L: float = 320.0, B: float = 58.0, d: float = 20.8, Cb: float = 
 
 def kvlcc2_like(L: float = 320.0, B: float = 58.0, d: float = 20.8, Cb: float = 0.8098, *,
                 n_stations: int = 61, n_heights: int = 31, **form) -> Offsets:
-    """Offsets of a KVLCC2-like tanker (an APPROXIMATION built from the published
-    particulars, not the KVLCC2 lines).
+    """Offsets of a KVLCC2-like tanker (an APPROXIMATION from the published particulars).
 
-    Published particulars used (KVLCC2, full scale): L_pp = 320 m, B = 58 m, T = 20.8 m,
+    Not the KVLCC2 lines. Published particulars used (KVLCC2, full scale): L_pp = 320 m, B = 58 m, T = 20.8 m,
     C_b = 0.8098, C_m = 0.998, LCB 3.48 % L forward of midship. The form: a parallel
     middle body between a fine entrance (bow) and run (stern), their lengths solved so
     that C_b and LCB are met exactly by the analytic form (:func:`tanker_form`). Sections
@@ -124,8 +191,30 @@ def kvlcc2_like(L: float = 320.0, B: float = 58.0, d: float = 20.8, Cb: float = 
 
     The returned table samples that form at ``n_stations`` stations (clustered toward
     the ends) and ``n_heights`` waterlines (clustered toward the keel, where the bilge
-    is steep); the mesh of it (:func:`offsets_mesh`) reaches C_b within 1 %. Other
-    keywords (Cm, lcb, waterline_exponent, end_section_exponent) go to :func:`tanker_form`.
+    is steep); the mesh of it (:func:`offsets_mesh`) reaches C_b within 1 %.
+
+    Parameters
+    ----------
+    L, B, d : float
+        Length between perpendiculars, beam and draft [m].
+    Cb : float
+        Block coefficient [-].
+    n_stations : int
+        Stations of the table, ≥ 5 (plus the two ends of the parallel middle body).
+    n_heights : int
+        Waterlines of the table, ≥ 3.
+    **form
+        Cm, lcb, waterline_exponent, end_section_exponent for :func:`tanker_form`.
+
+    Returns
+    -------
+    Offsets
+        x from −L/2 (AP) to L/2 (FP), heights from the keel to the draft.
+
+    Raises
+    ------
+    InputError
+        For a station or height count out of range, or from :func:`tanker_form`.
     """
     f = tanker_form(L, B, d, Cb, **form)
     for nm, v, lo in (("n_stations", n_stations, 5), ("n_heights", n_heights, 3)):
