@@ -30,10 +30,10 @@ __all__ = ["RebindOnUnpickle", "ShipEnv", "BatchedShipEnv"]
 
 
 class RebindOnUnpickle:
-    """Pickling for environments whose numpy buffers are bound to a CasADi evaluator
-    (``self._eval``, made with the views named in ``_BOUND`` by ``self._bind()``).
+    """Pickling for environments whose numpy buffers are bound to a CasADi evaluator.
 
-    The buffers' contents travel; the evaluator and its views are rebuilt on unpickling,
+    The evaluator is ``self._eval``, made with the views named in ``_BOUND`` by
+    ``self._bind()``. The buffers' contents travel; the evaluator and its views are rebuilt on unpickling,
     so a pickled environment continues its episode exactly. A renderer is not pickled.
     """
 
@@ -97,19 +97,34 @@ class _Stepping(RebindOnUnpickle):
 
 
 def action_space(propeller_control):
-    """The normalised action space: Box [−1, 1]^k, float32, k = 2 with propeller control, else 1."""
+    """The normalised action space of the environments.
+
+    Parameters
+    ----------
+    propeller_control : bool
+        Whether the propeller command is a second action.
+
+    Returns
+    -------
+    gymnasium.spaces.Box
+        [−1, 1]^k, float32, k = 2 with propeller control, else 1.
+    """
     return spaces.Box(-1.0, 1.0, (2 if propeller_control else 1,), np.float32)
 
 
 class ShipEnv(_Stepping, gym.Env):
-    """What the single-ship environments share beyond Gymnasium.
+    """What the single-ship environments share: ``reset``, ``step``, the state, rendering.
 
-    Subclasses set ``core``, ``propeller_control``, the spaces, and bind the buffers
-    (``_bind``); they call :meth:`_start_step` at the start of ``step()``.
+    A subclass (one task) sets ``core``, ``task``, ``propeller_control``, the spaces and
+    ``render_mode``, binds the buffers (``_bind``) and writes four hooks, each calling
+    its task's functions (:mod:`envs.tasks`): ``_task_reset(options)`` (draw the episode,
+    write the start state), ``_task_step(x_before, x, a)`` (returns obs, reward,
+    terminated, info of a step), ``_obs()`` and ``_info()`` (of the current state).
     """
 
     _renderer = None
     _started = False  # step() refuses until the first reset()
+    _ended = False  # ... and after the episode terminated
 
     @property
     def state(self):
@@ -129,7 +144,7 @@ class ShipEnv(_Stepping, gym.Env):
 
         Returns
         -------
-        obs : numpy.ndarray, float32
+        obs : numpy.ndarray, float32 [-]
             The first observation (the card's "Observation Space").
         info : dict
             The card's "Info".
@@ -139,7 +154,16 @@ class ShipEnv(_Stepping, gym.Env):
         InputError
             An unknown option or an option value outside its range.
         """
-        super().reset(seed=seed)  # subclasses draw the episode after this
+        super().reset(seed=seed)
+        self._task_reset(options)
+        self.time = 0.0
+        self._a_prev = [0.0] * self.action_space.shape[0]
+        self._u[:] = (0.0, self.core.n0)
+        self._started, self._ended = True, False
+        self._track = [(float(self._x[X0]), float(self._x[Y0]))] if self.render_mode else []
+        if self.render_mode == "human":
+            self.render()
+        return self._obs(), self._info()
 
     def step(self, action):
         """One step of dt [s]: the model's RK4 substeps at the depth under the ship.
@@ -147,12 +171,12 @@ class ShipEnv(_Stepping, gym.Env):
         Parameters
         ----------
         action : array_like, shape (k,)
-            Normalised commands in [−1, 1] (the card's "Action Space").
+            Normalised commands in [−1, 1] [-] (the card's "Action Space").
 
         Returns
         -------
-        obs : numpy.ndarray, float32
-        reward : float
+        obs : numpy.ndarray, float32 [-]
+        reward : float [-]
         terminated : bool
             The card's "Episode End".
         truncated : bool
@@ -162,55 +186,32 @@ class ShipEnv(_Stepping, gym.Env):
         Raises
         ------
         StepBeforeReset
-            Before the first ``reset()`` (and, where the card says so, after termination).
-        InputError
-            A malformed or out-of-range action.
-        """
-        raise NotImplementedError
-
-    def _new_episode(self):
-        """Bookkeeping of a reset: clock, previous action, commands."""
-        self.time = 0.0
-        self._a_prev = [0.0] * self.action_space.shape[0]
-        self._u[:] = (0.0, self.core.n0)
-        self._started = True
-
-    def _start_step(self, action):
-        """The start of ``step()``: refuse before reset, check the action, advance the
-        model by dt, advance the clock.
-
-        Returns
-        -------
-        a : list of float
-            The checked action components [-].
-        x : list of float
-            The state components after the step [SI, rad].
-
-        Raises
-        ------
-        StepBeforeReset
-            ``step()`` before the first ``reset()``.
+            Before the first ``reset()``, or after the episode terminated.
         InputError
             A malformed or out-of-range action.
         """
         if not self._started:
             raise StepBeforeReset(FIRST_RESET)
+        if self._ended:
+            # e.g. after grounding the depth under the ship may be below the k table's
+            # range: stepping on would feed the model a depth it has no value for
+            raise StepBeforeReset("the episode has terminated (info['event'] says why); call reset()")
         a = read_actions(action, self.action_space.shape, as_list=True)
+        x_before = self._x.tolist()
         self._advance(a)
         self.time += self.core.dt
-        return a, self._x.tolist()
-
-    def _end_step(self, a):
-        """The end of ``step()``: remember the action, record the track, draw in human mode."""
+        obs, reward, terminated, info = self._task_step(x_before, self._x.tolist(), a)
+        self._ended = terminated
         self._a_prev = a
         if self.render_mode:
             self._track.append((float(self._x[X0]), float(self._x[Y0])))
             if self.render_mode == "human":
                 self.render()
+        return obs, reward, terminated, False, info
 
     def _model_info(self, info):
-        """``info`` of one ship: the task's entries as Python scalars, the model names, the time."""
-        out = dict(info)  # Python scalars: the task's functions ran on floats
+        """``info`` of one ship: the task's entries (Python scalars), the model names, the time."""
+        out = dict(info)
         out["model"] = self.core.description["model"]
         out["hull_correction"] = self.core.description["hull_correction"]
         out["time"] = self.time
@@ -236,12 +237,15 @@ class ShipEnv(_Stepping, gym.Env):
 
 
 class BatchedShipEnv(_Stepping, VectorEnv):
-    """What the batched environments share: spaces, actions, time limit, autoreset, infos.
+    """What the batched environments share: ``reset``, ``step``, time limit, autoreset, infos.
 
     Autoreset mode NEXT_STEP (Gymnasium's default): the step after an episode ended
-    resets that sub-environment, ignores its action and returns reward 0. Subclasses
-    implement ``_reset_envs(mask)`` and call :meth:`_setup`, :meth:`_start_step` and
-    :meth:`_finish`.
+    resets that sub-environment, ignores its action and returns reward 0. A subclass
+    (one task) calls :meth:`_setup`, binds the buffers (``_bind``, state ``_x`` of shape
+    (num_envs, 8)) and writes the hooks ``_reset_envs(mask)`` (draw the episodes of the
+    masked sub-environments, then ``_reset_common(mask)``), ``_task_step(x_before, x,
+    a)`` (returns reward, terminated; state and action components, :mod:`envs.tasks`),
+    ``_obs()`` and ``_info()``, each calling its task's functions.
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
@@ -282,7 +286,7 @@ class BatchedShipEnv(_Stepping, VectorEnv):
 
         Returns
         -------
-        obs : numpy.ndarray, float32, shape (num_envs, n_obs)
+        obs : numpy.ndarray, float32, shape (num_envs, n_obs) [-]
         info : dict of arrays (num_envs,), with ``_key`` masks
 
         Raises
@@ -302,12 +306,12 @@ class BatchedShipEnv(_Stepping, VectorEnv):
         Parameters
         ----------
         actions : array_like, shape (num_envs, k)
-            Normalised commands in [−1, 1].
+            Normalised commands in [−1, 1] [-].
 
         Returns
         -------
-        obs : numpy.ndarray, float32, shape (num_envs, n_obs)
-        reward : numpy.ndarray, float64, shape (num_envs,)
+        obs : numpy.ndarray, float32, shape (num_envs, n_obs) [-]
+        reward : numpy.ndarray, float64, shape (num_envs,) [-]
         terminated, truncated : numpy.ndarray of bool, shape (num_envs,)
         info : dict of arrays (num_envs,), with ``_key`` masks
             An ended episode's entries are reported in its last step, before the
@@ -318,28 +322,13 @@ class BatchedShipEnv(_Stepping, VectorEnv):
         InputError
             Malformed or out-of-range actions.
         """
-        raise NotImplementedError
-
-    def _start_step(self, actions):
-        """The start of ``step()`` over the batch: check the actions, advance every ship.
-
-        Returns
-        -------
-        a : numpy.ndarray, shape (num_envs, n_act)
-        reset_mask : numpy.ndarray of bool, shape (num_envs,)
-            The sub-environments whose episode ended in the previous step (autoreset now).
-        x : numpy.ndarray, shape (8, num_envs)
-            The state components after the step (a transposed view of the state buffer).
-
-        Raises
-        ------
-        InputError
-            Malformed or out-of-range actions.
-        """
         a = read_actions(actions, self.action_space.shape, "actions")
         reset_mask = self._needs_reset.copy()
+        x_before = self._x.T.copy()
         self._advance(a.T)
-        return a, reset_mask, self._x.T
+        reward, terminated = self._task_step(x_before, self._x.T, a.T)
+        reward, terminated, truncated = self._finish(reward, terminated, a, reset_mask)
+        return self._obs(), reward, terminated, truncated, self._info()
 
     def _finish(self, reward, terminated, a, reset_mask):
         """Time limit, action bookkeeping and NEXT_STEP autoreset after a batched step.
@@ -382,4 +371,4 @@ class BatchedShipEnv(_Stepping, VectorEnv):
         return out
 
     def close_extras(self, **kwargs):
-        pass
+        """Nothing to close (no renderer, no subprocesses)."""

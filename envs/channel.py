@@ -13,7 +13,7 @@ from maneuver.state import PSI, X0, Y0
 
 from .base import ShipEnv, action_space
 from .bathymetry import ChannelBathymetry
-from .inputs import StepBeforeReset, check_options, check_render_mode
+from .inputs import check_options, check_render_mode
 from .ship_model import Evaluator, get_core
 from .tasks import channel as channel_task
 from .tasks import observation_array
@@ -160,8 +160,8 @@ class ChannelTransitEnv(ShipEnv):
         self._track = []
         self.bathymetry = None
         self._layout = []
+        self._event = channel_task.NO_EVENT
         self.time = 0.0
-        self._ended = False
         self._bind()
 
 
@@ -175,20 +175,14 @@ class ChannelTransitEnv(ShipEnv):
         self._x, self._u, self._P = self._eval.args
         self._xn, self._g, self._used = self._eval.res
 
-    # -- Gymnasium API ------------------------------------------------------
-    def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
+    # -- the task's hooks of ShipEnv.reset / ShipEnv.step ---------------------------
+    def _task_reset(self, options):
         check_options(options, ())
         P, x = channel_task.draw_episodes(self.np_random, 1, self.core, self.task)
         self._use_bathymetry(ChannelBathymetry.from_vector(P[0], channel_task.STRUCTURE))
         self._x[:] = x[0]
-        self._new_episode()
-        self._ended = False
+        self._event = channel_task.NO_EVENT
         self._evaluate_geometry()
-        self._track = [(float(self._x[X0]), float(self._x[Y0]))] if self.render_mode else []
-        if self.render_mode == "human":
-            self.render()
-        return self._obs(), self._info(channel_task.NO_EVENT)
 
     def _use_bathymetry(self, b):
         """Put channel ``b`` (:class:`envs.bathymetry.ChannelBathymetry`) under the ship."""
@@ -206,19 +200,11 @@ class ChannelTransitEnv(ShipEnv):
         self._g[:] = self._geo.res[0]
         self._used[:] = self._geo.res[1]
 
-    def step(self, action):
-        if self._ended:
-            # After grounding the depth under the ship may be below the k table's range:
-            # stepping on would feed the model a depth it has no value for.
-            raise StepBeforeReset("the episode has terminated (grounded, left the channel or arrived); call reset()")
-        x0_before = float(self._x[X0])
-        a, x = self._start_step(action)
+    def _task_step(self, x_before, x, a):
         t, g, P = channel_task, self._g.tolist(), self._layout
-        event = int(t.events(x, g, P, self.task))
-        reward = float(t.reward(self.core, x0_before, x, g, P, a, self._a_prev, event, self.task))
-        self._ended = event != t.NO_EVENT
-        self._end_step(a)
-        return self._obs(x, g), reward, self._ended, False, self._info(event, g)
+        self._event = event = int(t.events(x, g, P, self.task))
+        reward = float(t.reward(self.core, x_before[X0], x, g, P, a, self._a_prev, event, self.task))
+        return self._obs(x, g), reward, event != t.NO_EVENT, self._info(g)
 
     def _obs_raw(self):
         """The observation before the guard clip (float64)."""
@@ -232,9 +218,9 @@ class ChannelTransitEnv(ShipEnv):
         return observation_array(channel_task.observation(self.core, x, g, self._layout),
                                  channel_task.OBS_LOW, channel_task.OBS_HIGH)
 
-    def _info(self, event, g=None):
+    def _info(self, g=None):
         g = self._g.tolist() if g is None else g
-        return self._model_info(channel_task.info(g, self._used.tolist(), event, self.core.h_valid))
+        return self._model_info(channel_task.info(g, self._used.tolist(), self._event, self.core.h_valid))
 
     # -- rendering ----------------------------------------------------------
     def render(self):

@@ -161,9 +161,8 @@ class HeadingControlEnv(ShipEnv):
         """This episode's water depth / draft h/d [-] (inf: deep water)."""
         return h_over_d_of(self.d_over_h)
 
-    # -- Gymnasium API ------------------------------------------------------
-    def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
+    # -- the task's hooks of ShipEnv.reset / ShipEnv.step ---------------------------
+    def _task_reset(self, options):
         opts = check_options(options, ("h_over_d", "target_heading"))
         psi0, d_over_h, target = (float(v[0]) for v in heading_task.draw_episodes(self.np_random, 1, self.task))
         if "h_over_d" in opts:
@@ -177,17 +176,10 @@ class HeadingControlEnv(ShipEnv):
         self.factors = tuple(float(k) for k in self.core.factors_at(d_over_h)[0])
         self._x[:] = self.core.x_init
         self._x[PSI] = psi0
-        self._new_episode()
-        self._track = [(0.0, 0.0)] if self.render_mode else []
-        if self.render_mode == "human":
-            self.render()
-        return self._obs(), self._info()
 
-    def step(self, action):
-        a, x = self._start_step(action)
+    def _task_step(self, x_before, x, a):
         reward = float(heading_task.reward(x, self.target, a, self._a_prev, self.task))
-        self._end_step(a)
-        return self._obs(x), reward, bool(heading_task.terminated(x)), False, self._info(x)
+        return self._obs(x), reward, bool(heading_task.terminated(x)), self._info(x)
 
     def _obs_raw(self, x=None):
         """The observation before the guard clip (float64)."""

@@ -106,12 +106,8 @@ class HeadingControlVectorEnv(BatchedShipEnv):
         self.factors[mask] = self.core.factors_at(d_over_h)
         self._reset_common(mask)
 
-    def step(self, actions):
-        a, reset_mask, x = self._start_step(actions)
-        reward = heading_task.reward(x, self.target, a.T, self._a_prev.T, self.task)
-        terminated = heading_task.terminated(x)
-        reward, terminated, truncated = self._finish(reward, terminated, a, reset_mask)
-        return self._obs(), reward, terminated, truncated, self._info()
+    def _task_step(self, x_before, x, a):
+        return heading_task.reward(x, self.target, a, self._a_prev.T, self.task), heading_task.terminated(x)
 
     def _obs(self):
         return self._observe(heading_task.observation(self.core, self._x.T, self.target, self.d_over_h))
@@ -156,6 +152,7 @@ class ChannelTransitVectorEnv(BatchedShipEnv):
         self.task = channel_task.ChannelTask(
             ukc_min=ukc_min, min_h_over_d=min_h_over_d, max_h_over_d=max_h_over_d,
             length_in_ship_lengths=length_in_ship_lengths, action_cost=action_cost).checked_against(core.h_min)
+        self._event = np.zeros(self.num_envs, int)  # the events of the last step (codes)
         self._bind()
 
 
@@ -181,26 +178,21 @@ class ChannelTransitVectorEnv(BatchedShipEnv):
             geo()
             self._g[i] = geo.res[0]
             self._used[i] = geo.res[1]
+        self._event[mask] = channel_task.NO_EVENT
         self._reset_common(mask)
 
     def bathymetry(self, i):
         """The :class:`envs.bathymetry.ChannelBathymetry` of sub-environment ``i``."""
         return ChannelBathymetry.from_vector(self._P[int(i)], channel_task.STRUCTURE)
 
-    def step(self, actions):
-        x0_before = self._x[:, X0].copy()
-        a, reset_mask, x = self._start_step(actions)
+    def _task_step(self, x_before, x, a):
         t, g, P = channel_task, self._g.T, self._P.T
-        event = t.events(x, g, P, self.task)
-        reward = t.reward(self.core, x0_before, x, g, P, a.T, self._a_prev.T, event, self.task)
-        terminated = event != t.NO_EVENT
-        reward, terminated, truncated = self._finish(reward, terminated, a, reset_mask)
-        event[reset_mask] = t.NO_EVENT
-        return self._obs(), reward, terminated, truncated, self._info(event)
+        self._event = event = t.events(x, g, P, self.task)  # autoresets clear theirs
+        reward = t.reward(self.core, x_before[X0], x, g, P, a, self._a_prev.T, event, self.task)
+        return reward, event != t.NO_EVENT
 
     def _obs(self):
         return self._observe(channel_task.observation(self.core, self._x.T, self._g.T, self._P.T))
 
-    def _info(self, event=None):
-        event = np.zeros(self.num_envs, int) if event is None else event  # reset: no event
-        return self._infos(channel_task.info(self._g.T, self._used.T, event, self.core.h_valid))
+    def _info(self):
+        return self._infos(channel_task.info(self._g.T, self._used.T, self._event, self.core.h_valid))
