@@ -210,3 +210,19 @@ def test_check_green_accepts_the_shipped_representations():
     assert math.isclose(FastGreen(2.0).settings["h"], 2.0)
     with pytest.raises(TypeError):
         GreenFunction()  # abstract: regular() must be implemented
+
+
+def test_green_pm_takes_a_custom_representation():
+    # G+/G- from a custom GreenFunction (full f through the base class's evaluate: the
+    # regular part plus 1/rho) equal those of the shipped ImageSeries it forwards to.
+    from shallowmass.green import green_pm
+
+    h = 2.0
+    P = np.array([[0.3, -0.2, 0.5], [1.5, 0.4, 1.9], [7.0, 3.0, 0.1]])
+    Q = np.array([[0.0, 0.0, 1.0], [0.2, 0.1, 0.3], [0.0, 0.0, 1.2]])
+    a = green_pm(P, Q, h, rep=Wrapped(ImageSeries(h)))
+    b = green_pm(P, Q, h, rep="series")
+    for x, y in ((a.zero, b.zero), (a.infinite, b.infinite), (a.grad_zero, b.grad_zero)):
+        assert np.allclose(x, y, rtol=1e-14, atol=1e-14)
+    with pytest.raises(InputError, match="rep = .*not valid"):
+        green_pm(P, Q, h, rep=object())

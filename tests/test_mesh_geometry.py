@@ -40,3 +40,35 @@ def test_enclosed_volume_of_a_unit_tetrahedron_corner():
     m = Mesh(vertices=v, faces=np.array([[0, 1, 2]]))
     assert enclosed_volume(m) == pytest.approx(1 / 6, rel=1e-15)
     assert enclosed_volume(Mesh(vertices=v, faces=np.array([[0, 2, 1]]))) == pytest.approx(-1 / 6, rel=1e-15)
+
+
+def test_mesh_and_green_modules_import_without_cycles():
+    # issue 11: mesh.mesh <-> geometry and io <-> offsets <-> tanker were import circles;
+    # the shared pieces now live below both (mesh/welding.py, Mesh-level weld/complete,
+    # fileio). Every import counts, also those inside functions (a lazy import still
+    # ties two modules together).
+    import ast
+    import pathlib
+
+    import shallowmass
+
+    pkg = pathlib.Path(shallowmass.__file__).parent
+    edges = {}
+    for sub in ("mesh", "green"):
+        for f in (pkg / sub).glob("*.py"):
+            if f.name == "__init__.py":
+                continue
+            mod = f"{sub}.{f.stem}"
+            deps = set()
+            for node in ast.walk(ast.parse(f.read_text())):
+                if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module:
+                    deps.add(f"{sub}.{node.module.split('.')[0]}")
+                elif isinstance(node, ast.ImportFrom) and node.level == 1:
+                    deps.update(f"{sub}.{a.name}" for a in node.names)
+            edges[mod] = deps & {f"{sub}.{p.stem}" for p in (pkg / sub).glob("*.py")}
+
+    def reaches(a, b, seen=()):
+        return any(n == b or (n not in seen and reaches(n, b, seen + (n,))) for n in edges.get(a, ()))
+
+    cycles = sorted(m for m in edges if reaches(m, m))
+    assert cycles == [], cycles
