@@ -22,8 +22,10 @@ class MissingDependencyError(ShallowmassError, ModuleNotFoundError):
 
 
 class InternalError(ShallowmassError, RuntimeError):
-    """A self-check of the package's own numerics failed (a bug or a broken numerical
-    library, never the input): the message names the check."""
+    """A self-check of the package's own numerics failed (a bug, never the input).
+
+    E.g. a broken numerical library; the message names the check.
+    """
 
 
 class TableError(ShallowmassError):
@@ -35,8 +37,10 @@ class TableWarning(UserWarning):
 
 
 class PhysicsError(ShallowmassError):
-    """A computed result breaks what physics guarantees (or the mesh cannot resolve the
-    body): the message names the check, the value found and the remedy."""
+    """A computed result breaks what physics guarantees (or the mesh cannot resolve the body).
+
+    The message names the check, the value found and the remedy.
+    """
 
 
 class AccuracyWarning(UserWarning):
@@ -50,7 +54,29 @@ class UndefinedWarning(UserWarning):
 def check_range(name, value, lo=None, hi=None, *, lo_open=False, hi_open=False, allow_inf=False):
     """Raise InputError unless ``lo <= value <= hi`` (open ends on request).
 
-    Returns ``float(value)``. NaN is always refused; +inf only if ``allow_inf``.
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the message.
+    value : object
+        The value given; anything ``float()`` accepts.
+    lo, hi : float, optional
+        Bounds in the parameter's own unit [as given] (None: unbounded).
+    lo_open, hi_open : bool
+        Exclude the bound itself.
+    allow_inf : bool
+        Accept +inf (e.g. h_over_d = inf for deep water).
+
+    Returns
+    -------
+    float
+        ``float(value)`` [the parameter's unit].
+
+    Raises
+    ------
+    InputError
+        Naming the parameter, its value and the valid range, for a non-number, NaN,
+        an infinity not allowed, or a value outside the range.
     """
     import math
 
@@ -81,6 +107,16 @@ def import_failure_text(exc: ImportError) -> str:
 
     That is never the user's input: it is a broken or shadowed installation, and the
     text says which module failed, where the package was loaded from and what to do.
+
+    Parameters
+    ----------
+    exc : ImportError
+        The failure.
+
+    Returns
+    -------
+    str
+        The message, one line.
     """
     import importlib.util
 
@@ -102,5 +138,7 @@ def import_failure_text(exc: ImportError) -> str:
 
 
 class CacheWarning(UserWarning):
-    """A cache file was unusable (corrupt or foreign) and its cell is recomputed, or a
-    cache is not shared with the Dask workers (shallowmass.sweep)."""
+    """A cache file was unusable (corrupt or foreign) and its cell is recomputed.
+
+    Also: a cache is not shared with the Dask workers (shallowmass.sweep).
+    """

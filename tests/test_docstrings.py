@@ -68,6 +68,7 @@ DOCUMENTED_MODULES = (
     "shallowmass.mesh.tanker",
     "shallowmass.mesh.bodies",
     "shallowmass.mesh._pipeline",
+    "shallowmass.errors",
 )
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
