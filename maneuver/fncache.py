@@ -8,6 +8,12 @@ hull, read in the same pass. :func:`table_data` returns both from the cache when
 inputs were built before, so ``maneuver turning`` (also with ``--table``) starts without
 xarray (benchmarks/bench_startup.py).
 
+The model's own Functions (the depth coefficients and the right-hand side given them,
+``MMGModel.coefficients`` / ``dynamics_c``: ~25 ms of SX construction per model) are kept
+the same way by :func:`model_functions`, keyed by the factor Function's serialised form,
+every ship field, the model, the correction set, the options and the source text of
+maneuver/model.py, params.py, state.py and the correction-set modules.
+
 Key (sha256): the cache format, the CasADi and shallowmass versions, the source text of
 the modules that build the Function and read the squat coefficients (maneuver/inertia.py,
 the table and squat-table modules of shallowmass, every file of their package), every
@@ -99,45 +105,54 @@ def _key(ship, table_path, extrapolate, kind) -> str | None:
     return _sha(json.dumps(ident, sort_keys=True).encode())
 
 
-def _entry_path(key: str) -> pathlib.Path:
+def _entry_path(key: str, prefix: str = "k_of_d_over_h") -> pathlib.Path:
     from shallowmass.cachedir import cache_dir
 
-    return cache_dir("casadi", create=False) / f"k_of_d_over_h-{key[:32]}.json"
+    return cache_dir("casadi", create=False) / f"{prefix}-{key[:32]}.json"
 
 
-def _read(path: pathlib.Path, key: str):
-    import casadi
-
+def _read_body(path: pathlib.Path, key: str, parse):
+    """``parse(body)`` of the entry at ``path`` if its key and checksum hold, else None
+    (missing; or unusable: warned)."""
     try:
         doc = json.loads(path.read_text())
         body = doc["body"]
         if doc.get("key") != key or doc.get("sha256") != _sha(json.dumps(body, sort_keys=True).encode()):
             raise ValueError("key or checksum mismatch")
-        fn = casadi.Function.deserialize(body["function"])
-        src = _inertia.InertiaSource(**body["source"])
-        squat = body["squat"]
-        if squat is not None and set(squat) != _SQUAT_FIELDS:
-            raise ValueError("unexpected squat fields")
-        return fn, src, squat
+        return parse(body)
     except FileNotFoundError:
         return None
     except (OSError, ValueError, KeyError, TypeError, RuntimeError) as exc:
         warnings.warn(f"CasADi cache entry {path} is unusable ({exc}); rebuilding it", FunctionCacheWarning,
-                      stacklevel=3)
+                      stacklevel=4)
         return None
 
 
-def _write(path: pathlib.Path, key: str, fn, src, squat) -> None:
+def _write_body(path: pathlib.Path, key: str, body: dict) -> None:
     from shallowmass.fileio import write_text_atomic
 
-    body = {"function": fn.serialize(), "source": dataclasses.asdict(src), "squat": squat}
     doc = {"key": key, "sha256": _sha(json.dumps(body, sort_keys=True).encode()), "body": body}
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         write_text_atomic(path, json.dumps(doc))
     except OSError as exc:  # a read-only cache only costs the rebuild next time
         warnings.warn(f"cannot write the CasADi cache entry {path} ({exc}); set SHALLOWMASS_CACHE "
-                      "to a writable directory to keep it", FunctionCacheWarning, stacklevel=3)
+                      "to a writable directory to keep it", FunctionCacheWarning, stacklevel=4)
+
+
+def _parse_table_data(body):
+    import casadi
+
+    fn = casadi.Function.deserialize(body["function"])
+    src = _inertia.InertiaSource(**body["source"])
+    squat = body["squat"]
+    if squat is not None and set(squat) != _SQUAT_FIELDS:
+        raise ValueError("unexpected squat fields")
+    return fn, src, squat
+
+
+def _enabled() -> bool:
+    return os.environ.get("SHALLOWMASS_NO_FNCACHE", "") in ("", "0")
 
 
 def table_data(ship, table=None, *, extrapolate=False):
@@ -171,16 +186,16 @@ def table_data(ship, table=None, *, extrapolate=False):
     """
     path = _table_file(table)
     key = None
-    if path is not None and os.environ.get("SHALLOWMASS_NO_FNCACHE", "") in ("", "0"):
+    if path is not None and _enabled():
         key = _key(ship, path, extrapolate, "estimate" if table is None else "table")
     if key is None:
         return _inertia.build_table_data(ship, table, extrapolate=extrapolate)
     entry = _entry_path(key)
-    hit = _read(entry, key)
+    hit = _read_body(entry, key, _parse_table_data)
     if hit is not None:
         return hit
     fn, src, squat = _inertia.build_table_data(ship, table, extrapolate=extrapolate)
-    _write(entry, key, fn, src, squat)
+    _write_body(entry, key, {"function": fn.serialize(), "source": dataclasses.asdict(src), "squat": squat})
     return fn, src, squat
 
 
@@ -189,3 +204,61 @@ def factor_function(ship, table=None, *, extrapolate=False):
     fields): (casadi.Function "k_of_d_over_h", InertiaSource)."""
     fn, src, _ = table_data(ship, table, extrapolate=extrapolate)
     return fn, src
+
+
+def _model_code_files() -> list[pathlib.Path]:
+    here = pathlib.Path(__file__).resolve().parent
+    return [here / "model.py", here / "params.py", here / "state.py", *sorted((here / "shallow").glob("*.py"))]
+
+
+def model_functions(ident: dict, kfun, build):
+    """A model's depth-coefficient and right-hand-side Functions, from the disk cache when
+    possible (building them is most of ``MMGModel()``'s time on the command line).
+
+    Parameters
+    ----------
+    ident : dict
+        Everything else the Functions depend on, JSON-serialisable (ship fields, model
+        name, correction set, options).
+    kfun : casadi.Function
+        The model's factor Function (its serialised form enters the key).
+    build : callable
+        ``build() -> (coefficients, dynamics_c, coefficient_names)``, called on a miss.
+
+    Returns
+    -------
+    (casadi.Function, casadi.Function, tuple of str)
+        ``coefficients``, ``dynamics_c`` and ``coefficient_names`` as
+        :meth:`maneuver.model.MMGModel._build_split` makes them.
+
+    Warns
+    -----
+    FunctionCacheWarning
+        An entry is unusable (rebuilt) or cannot be written.
+    """
+    if not _enabled():
+        return build()
+    import casadi
+
+    import shallowmass
+
+    try:
+        code = b"".join(p.read_bytes() for p in _model_code_files())
+    except OSError:
+        return build()
+    key = _sha(json.dumps({"format": FORMAT, "casadi": casadi.__version__, "shallowmass": shallowmass.__version__,
+                           "code": _sha(code), "kfun": _sha(kfun.serialize().encode()), **ident},
+                          sort_keys=True).encode())
+    entry = _entry_path(key, "mmg")
+
+    def parse(body):
+        return (casadi.Function.deserialize(body["coefficients"]), casadi.Function.deserialize(body["dynamics_c"]),
+                tuple(str(n) for n in body["names"]))
+
+    hit = _read_body(entry, key, parse)
+    if hit is not None:
+        return hit
+    coefficients, dynamics_c, names = build()
+    _write_body(entry, key, {"coefficients": coefficients.serialize(), "dynamics_c": dynamics_c.serialize(),
+                             "names": list(names)})
+    return coefficients, dynamics_c, names

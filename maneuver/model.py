@@ -35,6 +35,7 @@ are small servo time constants (ship file). RK4 stays stable for dt < 2.78 T_del
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import casadi as ca
@@ -222,7 +223,11 @@ class MMGModel:
         self.ship = ship
         self.label = MODEL_LABELS[model]
         self.shallow_hull_correction = False if hull == _shallow.NONE else hull  # legacy attribute
-        self.coefficients, self.dynamics_c = self._build_split()
+        # built once per (ship, model, set, factor Function, code) and kept on disk: maneuver/fncache.py
+        ident = {"ship": {f.name: repr(getattr(ship, f.name)) for f in dataclasses.fields(ship)},
+                 "model": model, "hull_correction": hull, "extrapolate": self.extrapolate}
+        self.coefficients, self.dynamics_c, self.coefficient_names = _fncache.model_functions(
+            ident, self._kfun, self._build_split_named)
         self._dynamics = self._step = None  # built on first use (the integrators need neither)
 
     def _table_data(self, ship, table):
@@ -271,6 +276,10 @@ class MMGModel:
                 "extrapolate": self.extrapolate}
 
     # ---------------------------------------------------------------- construction
+    def _build_split_named(self):
+        coefficients, dynamics_c = self._build_split()
+        return coefficients, dynamics_c, self.coefficient_names
+
     def _build_split(self):
         """(coefficients, dynamics_c): the depth-only part of the model and the rest.
 

@@ -39,7 +39,7 @@ def test_squat_coefficients_come_with_the_cached_factor_function(cache, hull_tab
 
     ship = load_ship("kvlcc2")
     built = MMGModel(ship, table=str(hull_table))  # miss: built and written
-    assert len(list(cache.glob("*.json"))) == 1
+    assert len(list(cache.glob("k_of_d_over_h-*.json"))) == 1
     hit = MMGModel(ship, table=str(hull_table))  # hit: the squat fields come from the entry
     tab = tables.load_table(hull_table)
     LB, Bd = ship.L / ship.B, ship.B / ship.d
@@ -54,19 +54,19 @@ def test_squat_coefficients_come_with_the_cached_factor_function(cache, hull_tab
     assert hit.ship == built.ship
     # the deep-water model reads only the squat data from the table, through the same entry
     deep = MMGModel(ship, model="deep", table=str(hull_table))
-    assert deep.ship == built.ship and len(list(cache.glob("*.json"))) == 1
+    assert deep.ship == built.ship and len(list(cache.glob("k_of_d_over_h-*.json"))) == 1
     # no table: the ship file's own [squat] data, and the chart read with the C_b shift --
     # the same file as the shipped chart, but another entry (how the table is read is in the key)
     plain = MMGModel(ship)
     assert plain.ship.squat_C_s == ship.squat_C_s
     assert plain.inertia_source.shift > 0.0 and built.inertia_source.shift == 0.0
-    assert len(list(cache.glob("*.json"))) == 2
+    assert len(list(cache.glob("k_of_d_over_h-*.json"))) == 2
 
 
 def test_entry_with_foreign_squat_fields_is_rebuilt(cache, hull_table):
     ship = load_ship("kvlcc2")
     ref = MMGModel(ship, table=str(hull_table)).ship
-    (entry,) = cache.glob("*.json")
+    (entry,) = cache.glob("k_of_d_over_h-*.json")
     doc = json.loads(entry.read_text())
     doc["body"]["squat"]["squat_bogus"] = 1.0
     doc["sha256"] = fncache._sha(json.dumps(doc["body"], sort_keys=True).encode())  # checksum valid
@@ -107,3 +107,53 @@ def test_table_command_line_on_a_cache_hit_imports_no_xarray(tmp_path, hull_tabl
     # the cached path gives the uncached path's numbers exactly (squat included)
     assert warm["out"] == uncached["out"] == first["out"]
     assert warm["out"]["results"][1]["max_bow_sinkage_m"] > 0.0
+
+
+def _rhs_values(model):
+    import numpy as np
+
+    rng = np.random.default_rng(7)
+    out = []
+    for s in (0.0, 1 / 3, 1 / 1.5, 1 / 1.2):
+        c = np.asarray(model.coefficients([s])).ravel()
+        for _ in range(3):
+            x = np.array([1.0, -0.1, 0.02, 0, 0, 0.3, 0.2, 11.0]) * (1 + 0.1 * rng.standard_normal(8))
+            out.append(np.asarray(model.dynamics_c(x, [0.3, 11.0], c)).ravel())
+        out.append(c)
+    return np.concatenate(out)
+
+
+@pytest.mark.parametrize("kind", ["complete", "deep", "hull-only"])
+def test_cached_model_functions_equal_a_fresh_build(cache, monkeypatch, kind):
+    import numpy as np
+
+    monkeypatch.setenv("SHALLOWMASS_NO_FNCACHE", "1")
+    fresh = MMGModel("kvlcc2", model=kind)  # the reference: built, no cache
+    monkeypatch.delenv("SHALLOWMASS_NO_FNCACHE")
+    MMGModel("kvlcc2", model=kind)  # miss: built and written
+    entries = sorted(cache.glob("mmg-*.json"))
+    assert len(entries) == 1
+    hit = MMGModel("kvlcc2", model=kind)  # hit: deserialised (CasADi's exact form)
+    assert hit.coefficient_names == fresh.coefficient_names
+    np.testing.assert_array_equal(_rhs_values(hit), _rhs_values(fresh))
+    # the lazily built full right-hand side goes through the cached coefficients
+    x, u = np.array([1.0, -0.1, 0.02, 0, 0, 0.3, 0.2, 11.0]), [0.3, 11.0]
+    np.testing.assert_array_equal(np.asarray(hit.dynamics(x, u, hit.parameters(1.5))),
+                                  np.asarray(fresh.dynamics(x, u, fresh.parameters(1.5))))
+    # another correction set or option: another entry
+    MMGModel("kvlcc2", model=kind, extrapolate=True)
+    assert len(list(cache.glob("mmg-*.json"))) == 2
+
+
+def test_damaged_model_entry_is_detected_and_rebuilt(cache):
+    import numpy as np
+
+    ref = MMGModel("kvlcc2")
+    (entry,) = cache.glob("mmg-*.json")
+    doc = json.loads(entry.read_text())
+    doc["body"]["names"] = doc["body"]["names"][::-1]  # checksum no longer matches
+    entry.write_text(json.dumps(doc))
+    with pytest.warns(fncache.FunctionCacheWarning, match="unusable"):
+        again = MMGModel("kvlcc2")
+    assert again.coefficient_names == ref.coefficient_names
+    np.testing.assert_array_equal(_rhs_values(again), _rhs_values(ref))
