@@ -1,6 +1,7 @@
 """Start-up of the command line: this tree against a baseline commit, in the same run.
 
     python3 benchmarks/bench_startup.py [--baseline REV] [--repeat 5] [--only solve|turning]
+    python3 benchmarks/bench_startup.py --turning [--turning-baseline REV] [--repeat 9]
 
 The baseline is checked out with ``git worktree add`` into a temporary directory (removed
 afterwards). Each command runs as a fresh process, as the console script would
@@ -66,13 +67,84 @@ def _empty_numba_caches(tree, cache):
             p.unlink()
 
 
+# ------------------------------------------------------------------ maneuver turning
+#: main before session 2's maneuver start-up work (one depth coordinate, cached model Functions)
+TURNING_BASELINE = "d8f6e2f"
+TURNING_TARGET_S = 0.6  # issue 9: warm wall time of COMMANDS["turning"]
+
+
+def turning_startup(baseline=TURNING_BASELINE, repeat=9):
+    """Warm start-up of ``maneuver turning --ship kvlcc2 --rudder 35 --h-over-d inf 1.5 1.2
+    --json``: this tree against ``baseline``, alternating, in one run.
+
+    Unlike the generic harness above, each tree runs from bytecode, as an installed package
+    does (pip compiles at install): PYTHONPYCACHEPREFIX points at a folder per tree in the
+    temporary directory, so neither tree is written, and the first (discarded) run of each
+    compiles it. With PYTHONDONTWRITEBYTECODE every module is compiled from source on every
+    run (~70 ms of this command on 2 cores), which no user sees. Both trees get an empty
+    CasADi cache filled by that first run. Prints the median and minimum wall time, the
+    median CPU time (user + system of the child) and the ratios old/new.
+    """
+    work = pathlib.Path(tempfile.mkdtemp(prefix="bench_turning_"))
+    old_tree = work / "baseline"
+    subprocess.run(["git", "worktree", "add", "--detach", "--quiet", str(old_tree), baseline], cwd=ROOT, check=True)
+    trees = {"old": old_tree, "new": ROOT}
+    pkg, argv = COMMANDS["turning"]
+    cwd = work / "cwd"
+    cwd.mkdir()
+    res = {"old": [], "new": []}
+
+    def once(tag):
+        env = {k: v for k, v in os.environ.items() if k not in ("PYTHONDONTWRITEBYTECODE", "NUMBA_CACHE_DIR")}
+        env.update(PYTHONPATH=str(trees[tag]), SHALLOWMASS_CACHE=str(work / f"cache-{tag}"),
+                   PYTHONPYCACHEPREFIX=str(work / f"pyc-{tag}"), MPLBACKEND="Agg")
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-c", _LAUNCH.format(pkg=pkg), *argv], cwd=cwd, env=env,
+                              capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        if proc.returncode != 0:
+            raise SystemExit(f"turning in {trees[tag]} failed ({proc.returncode}):\n{proc.stderr[-3000:]}")
+        return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+    try:
+        load0 = os.getloadavg()[0]
+        for tag in ("old", "new"):  # compile the bytecode, fill the CasADi caches
+            once(tag)
+        for _ in range(repeat):
+            for tag in ("old", "new"):
+                res[tag].append(once(tag))
+    finally:
+        subprocess.run(["git", "worktree", "remove", "--force", str(old_tree)], cwd=ROOT, check=False)
+        shutil.rmtree(work, ignore_errors=True)
+    print(f"maneuver {' '.join(argv)}\nbaseline {baseline} vs {ROOT}, warm, bytecode compiled, {repeat} runs "
+          f"each (load average {load0:.1f} -> {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs)")
+    med = {}
+    for tag in ("old", "new"):
+        walls = [w for w, _ in res[tag]]
+        cpus = [c for _, c in res[tag]]
+        med[tag] = (statistics.median(walls), statistics.median(cpus))
+        print(f"  {tag}: wall median {med[tag][0]:.3f} s, min {min(walls):.3f} s; CPU median {med[tag][1]:.3f} s")
+    print(f"  old/new: wall {med['old'][0] / med['new'][0]:.2f}x, CPU {med['old'][1] / med['new'][1]:.2f}x; "
+          f"target {TURNING_TARGET_S} s wall: {'met' if med['new'][0] <= TURNING_TARGET_S else 'NOT met'} "
+          f"(median)")
+    return med
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default=DEFAULT_BASELINE, help="git revision to compare with (default %(default)s)")
     ap.add_argument("--repeat", type=int, default=5, help="warm runs per command and tree (default %(default)s)")
     ap.add_argument("--only", choices=sorted(COMMANDS), default=None, help="one command only")
     ap.add_argument("--no-cold", action="store_true", help="skip the cold (empty cache) runs")
+    ap.add_argument("--turning", action="store_true",
+                    help="only `maneuver turning` from bytecode against --turning-baseline (turning_startup)")
+    ap.add_argument("--turning-baseline", default=TURNING_BASELINE, help="baseline of --turning (default %(default)s)")
     args = ap.parse_args(argv)
+    if args.turning:
+        turning_startup(args.turning_baseline, max(args.repeat, 1))
+        return
     names = [args.only] if args.only else list(COMMANDS)
     work = pathlib.Path(tempfile.mkdtemp(prefix="bench_startup_"))
     old_tree = work / "baseline"

@@ -50,10 +50,13 @@ def _hermite_root(t, y, dy, target):
     for _ in range(80):
         c = 0.5 * (a + b)
         fc = H(c)
+        before = (a, b)
         if np.sign(fc) == np.sign(fa) and fc != 0:
             a, fa = c, fc
         else:
             b = c
+        if (a, b) == before:  # adjacent floats: every further step repeats this one
+            break
     return t[i] + 0.5 * (a + b) * h
 
 

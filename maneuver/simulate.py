@@ -67,14 +67,39 @@ class Integrators:
     def grid(self, x, u, p, times):
         times = np.asarray(times, dtype=float)
         key = (times[0], times[-1], times.size, float(times[1] - times[0]) if times.size > 1 else 0.0)
-        F = self._grid_cache.get(key)
-        if F is None:
+        ev = self._grid_cache.get(key)
+        if ev is None:
             x_, q_ = self._dae_plain_syms
             dae = {"x": x_, "p": q_[: M.NU + self._nc], "ode": self._dae_plain["ode"]}
             F = ca.integrator("mmg_grid", "cvodes", dae, float(times[0]), times[1:].tolist(), self._opts)
-            self._grid_cache = {key: F}
-        xf = F(x0=x, p=np.concatenate([np.ravel(u), self._coefficients(p)]))["xf"].full()
-        return np.hstack([np.asarray(x, dtype=float).reshape(-1, 1), xf])
+            ev = _GridEvaluator(F, times.size - 1)
+            self._grid_cache = {key: ev}
+        out = np.empty((M.NX, times.size))
+        out[:, 0] = np.ravel(x)
+        out[:, 1:] = ev(out[:, 0], np.concatenate([np.ravel(u), self._coefficients(p)]))
+        return out
+
+
+class _GridEvaluator:
+    """An integrator on a time grid called through CasADi's zero-copy buffers: the states
+    (8 × n, column-major) land in a numpy array directly (converting the returned DM with
+    ``.full()`` cost ~5 ms of a ~20 ms turning run)."""
+
+    def __init__(self, F, n):
+        self._x0 = np.zeros(M.NX)
+        self._p = np.zeros(F.size1_in(F.index_in("p")))
+        self._xf = np.zeros((n, M.NX))  # C-order (n, 8) = CasADi's column-major 8 × n
+        self._buf, self._trigger = F.buffer()
+        self._buf.set_arg(F.index_in("x0"), memoryview(self._x0))
+        self._buf.set_arg(F.index_in("p"), memoryview(self._p))
+        self._buf.set_res(F.index_out("xf"), memoryview(self._xf.reshape(-1)))
+        self.function = F
+
+    def __call__(self, x0, p):
+        self._x0[:] = x0
+        self._p[:] = p
+        self._trigger()
+        return self._xf.T
 
 
 def integrators_of(model: M.MMGModel, *, rtol=1e-9, atol=1e-9) -> Integrators:
