@@ -70,10 +70,8 @@ class GreenFunction(abc.ABC):
 
     Notes
     -----
-    Units and signs are the solver's: z is down, R = horizontal distance between the
-    field point and the (image) source [m], Z = z_field − z_source' [m] for the image
-    family's source point z_source'; F in 1/m, F_R = ∂F/∂R and F_Z = ∂F/∂Z in 1/m². f
-    is even in R and Z and has period 4h in Z; G⁺ = −(f_A + f_B), G⁻ = f_C + f_D
+    Units and signs are the solver's (z down; R, Z in m; F in 1/m, F_R, F_Z in 1/m²):
+    f is even in R and Z with period 4h in Z; G⁺ = −(f_A + f_B), G⁻ = f_C + f_D
     (docs/conventions.md, :func:`shallowmass.green.green_pm`).
     """
 
@@ -108,8 +106,7 @@ class GreenFunction(abc.ABC):
         Parameters
         ----------
         R, Z : array_like
-            Horizontal distance [m] (≥ 0) and vertical argument [m], broadcast together;
-            not both 0 (the source point).
+            Horizontal distance [m] (≥ 0) and vertical argument [m], not both 0.
 
         Returns
         -------
@@ -132,8 +129,7 @@ class GreenFunction(abc.ABC):
         Parameters
         ----------
         R, Z : array_like
-            Horizontal distance [m] (≥ 0, finite) and vertical argument [m] (finite;
-            |Z| ≤ ``z_limit`` · h when ``z_limit`` is set and h is finite).
+            Horizontal distance [m] (≥ 0) and vertical argument [m] (|Z| ≤ z_limit·h).
 
         Returns
         -------
