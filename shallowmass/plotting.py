@@ -1,9 +1,16 @@
-"""Plots for ``shallowmass reproduce``. matplotlib is imported inside the functions
+"""Generic plotting helpers for every package (the paper's figures: shallowmass.paper;
+maneuver's scenarios and command line). matplotlib is imported inside the functions
 (Agg backend) so that importing shallowmass never needs a display or matplotlib."""
 
 
 def pyplot():
-    """matplotlib.pyplot on the Agg backend (imported here, on first use, not with the package)."""
+    """matplotlib.pyplot on the Agg backend (imported here, on first use, not with the package).
+
+    Returns
+    -------
+    module
+        ``matplotlib.pyplot``.
+    """
     import matplotlib
 
     matplotlib.use("Agg", force=True)
@@ -13,35 +20,16 @@ def pyplot():
 
 
 def save_figure_atomic(fig, path, dpi=120):
-    """Write a matplotlib figure as PNG to path atomically (shallowmass.fileio)."""
+    """Write a matplotlib figure as PNG to ``path`` atomically (shallowmass.fileio).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : str or path-like
+    dpi : int
+        Resolution [dots per inch].
+    """
     from .fileio import atomic_path
 
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format="png", dpi=dpi)
-
-
-def plot_green_comparison(columns, xname, title, path):
-    """Three panels (f, df/dR, df/dZ against the column ``xname``) comparing the series
-    f (2.16), the infinite integral f1 (2.20) and the wrong finite integral f2 (2.24),
-    as in the paper's Figs. 3 and 4. ``columns``: dict name -> 1-D array (the CSV's
-    columns, values in [1/m], [1/m^2]); ``path``: PNG file written atomically."""
-    plt = pyplot()
-    x = columns[xname]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), constrained_layout=True)
-    panels = (("f", "f", "f1", "f2", "value [1/m]"), ("f_R", "f_R", "f1_R", "f2_R", "∂/∂R [1/m²]"),
-              ("f_Z", "f_Z", "f1_Z", "f2_Z", "∂/∂Z [1/m²]"))
-    for ax, (label, a, b, c, ylab) in zip(axes, panels):
-        ax.plot(x, columns[a], "k-", lw=1.6, label=f"{a}  series (2.16)")
-        step = max(1, len(x) // 25)
-        ax.plot(x[::step], columns[b][::step], "o", mfc="none", color="tab:blue", label=f"{b}  infinite integral (2.20)")
-        ax.plot(x, columns[c], "--", color="tab:red", lw=1.4, label=f"{c}  finite integral (2.24), wrong")
-        ax.set_xlabel(f"{xname} [m]")
-        ax.set_ylabel(ylab)
-        ax.set_title(label)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.suptitle(title)
-    try:
-        save_figure_atomic(fig, path)
-    finally:
-        plt.close(fig)

@@ -8,7 +8,7 @@ import pytest
 
 from shallowmass.cli import main
 from shallowmass.errors import AccuracyWarning, InputError
-from shallowmass.estimate import effective_h_over_d, estimate_ship
+from shallowmass.tables.estimate import effective_h_over_d, estimate_ship
 from shallowmass.tables import KTable
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -133,7 +133,7 @@ def test_direct_bem_on_an_ellipsoid_hull_agrees_with_the_table():
     # of N = 16 against the table's Richardson value; the N = 16 error is about 4x the
     # table's |k_2N - k_R| estimate (second order), so allow 5x the stated error + 0.2 %
     from shallowmass.bem.ellipsoid import ellipsoid_body
-    from shallowmass.estimate import bem_ship
+    from shallowmass.tables.estimate import bem_ship
     from shallowmass.tables import load_table
 
     table = load_table()
@@ -155,7 +155,7 @@ def test_kvlcc2_like_estimate_vs_direct_bem():
     # docs/tables.md table: for the manoeuvring factors k22, k66 (K = 0) the paper's
     # method is within ~2 % of the BEM on the hull at h/d = 1.5 (measured +0.3 %, -2.0 %
     # on this 1280-panel mesh); allow 5 % for mesh/solver changes
-    from shallowmass.estimate import compare_ship
+    from shallowmass.tables.estimate import compare_ship
     from shallowmass.mesh import kvlcc2_like, offsets_mesh
 
     mesh = offsets_mesh(kvlcc2_like(), n_x=40, n_girth=16)

@@ -1,4 +1,4 @@
-"""The direct way: a k table from the BEM on a ship's own hull (shallowmass.hull)."""
+"""The direct way: a k table from the BEM on a ship's own hull (shallowmass.tables.hull)."""
 import math
 import warnings
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from shallowmass.errors import InputError
-from shallowmass.hull import hull_table, offsets_pair, particulars
+from shallowmass.tables.hull import hull_table, offsets_pair, particulars
 from shallowmass.mesh import kvlcc2_like
 from shallowmass.tables import load_table
 
@@ -153,7 +153,7 @@ FINE_5120 = {
 
 @pytest.mark.slow
 def test_documented_kvlcc2_numbers():
-    from shallowmass.estimate import estimate_ship
+    from shallowmass.tables.estimate import estimate_ship
 
     off = kvlcc2_like()
     fine, coarse = offsets_pair(off, n_x=40, n_girth=16, name="kvlcc2-like")

@@ -69,7 +69,7 @@ def test_mesh_and_offsets_files(tmp_path, capsys):
     # .gdf: vertices written as text, read back and re-detected symmetric -> 1e-6)
     from shallowmass.mesh import kvlcc2_like, write_mesh
 
-    from shallowmass.hull import offsets_pair
+    from shallowmass.tables.hull import offsets_pair
 
     off = kvlcc2_like()
     csv_path = tmp_path / "kv.csv"

@@ -4,7 +4,7 @@ import pytest
 from maneuver import model as M
 from maneuver.maneuvers import turning
 from maneuver.params import load_ship
-from shallowmass.hull import hull_table, offsets_pair
+from shallowmass.tables.hull import hull_table, offsets_pair
 from shallowmass.mesh import kvlcc2_like
 from shallowmass.tables import load_table
 
@@ -47,7 +47,7 @@ def test_turning_circle_with_the_hull_table(hull_file):
 def test_hull_table_gives_the_squat_coefficients(hull_file):
     # a hull table with squat variables replaces the ship file's [squat] data with the
     # hull's own (independent path: the table's numpy lookup at the ship's ratios)
-    from shallowmass.squat_table import squat_coefficient
+    from shallowmass.tables.squat import squat_coefficient
 
     ship = load_ship("kvlcc2")
     model = M.MMGModel(ship, table=str(hull_file))

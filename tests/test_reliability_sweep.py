@@ -13,7 +13,7 @@ import pytest
 from shallowmass import fileio
 from shallowmass.cli import main
 from shallowmass.errors import InputError
-from shallowmass.sweep import CacheWarning, SweepSpec, _shared_cache, run_sweep
+from shallowmass.tables.sweep import CacheWarning, SweepSpec, _shared_cache, run_sweep
 from shallowmass.tables import KTable, load_table
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -63,7 +63,7 @@ TABLE_ARGS = ["-m", "shallowmass.cli", "table", "--L-over-B", "4", "6", "--B-ove
 def test_out_is_checked_before_solving(tmp_path, monkeypatch, capsys, out, needle):
     (tmp_path / "file").write_text("x")
     called = []
-    monkeypatch.setattr("shallowmass.sweep.run_sweep", lambda *a, **k: called.append(1))
+    monkeypatch.setattr("shallowmass.tables.sweep.run_sweep", lambda *a, **k: called.append(1))
     monkeypatch.chdir(tmp_path)
     argv = ["table", "--out", out.format(file=tmp_path / "file"), "--L-over-B", "4", "--B-over-d", "2",
             "--h-over-d", "2", "--resolution", "8", "--workers", "1", "--no-progress"]
@@ -73,7 +73,7 @@ def test_out_is_checked_before_solving(tmp_path, monkeypatch, capsys, out, needl
 
 
 def test_csv_location_is_checked_too(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr("shallowmass.sweep.run_sweep", lambda *a, **k: pytest.fail("solved"))
+    monkeypatch.setattr("shallowmass.tables.sweep.run_sweep", lambda *a, **k: pytest.fail("solved"))
     assert main(["table", "--out", str(tmp_path / "k.nc"), "--csv", str(tmp_path), "--no-progress"]) == 2
     assert "--csv = " in capsys.readouterr().err
 

@@ -6,7 +6,8 @@ import os
 import numpy as np
 import pytest
 
-from shallowmass import reproduce as rp
+from shallowmass.paper import green_figures, registry
+from shallowmass.paper.reproduce import reproduce
 from shallowmass.cli import main
 from shallowmass.errors import InputError
 
@@ -20,13 +21,13 @@ def read_csv(path):
 @pytest.fixture
 def small_figures(monkeypatch):
     # the CLI path with few points (full default run: tests marked slow below)
-    monkeypatch.setitem(rp.FIGURES, "fig3", functools.partial(rp.reproduce_fig3, n=6))
-    monkeypatch.setitem(rp.FIGURES, "fig4", functools.partial(rp.reproduce_fig4, n=5))
+    monkeypatch.setitem(registry.FIGURES, "fig3", functools.partial(green_figures.reproduce_fig3, n=6))
+    monkeypatch.setitem(registry.FIGURES, "fig4", functools.partial(green_figures.reproduce_fig4, n=5))
 
 
 def test_cli_writes_files_with_columns(tmp_path, small_figures, capsys):
     out = tmp_path / "res"
-    # only the Green-function figures: others (fig6 ...) register from shallowmass.reproduce_paper
+    # only the Green-function figures: others (fig6 ...) register from shallowmass.paper.body_figures
     assert main(["reproduce", "--out", str(out), "--figures", "fig3", "fig4"]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
     assert len(lines) == 2 and lines[0].startswith("fig3") and lines[1].startswith("fig4")
@@ -51,7 +52,7 @@ def test_cli_writes_files_with_columns(tmp_path, small_figures, capsys):
 
 def test_unknown_figure(tmp_path, capsys):
     with pytest.raises(InputError, match="fig99"):
-        rp.reproduce(tmp_path, figures=["fig99"])
+        reproduce(tmp_path, figures=["fig99"])
     assert main(["reproduce", "--out", str(tmp_path), "--figures", "fig99"]) == 2
     assert "fig99" in capsys.readouterr().err
 
@@ -65,17 +66,17 @@ def test_out_is_a_file(tmp_path, capsys, small_figures):
 
 def test_registry_accepts_new_figures(tmp_path, monkeypatch):
     seen = []
-    monkeypatch.setattr(rp, "FIGURES", dict(rp.FIGURES))
-    rp.figure("figX")(lambda out: seen.append(out) or [])
-    rp.reproduce(tmp_path, figures=["figX"])
+    monkeypatch.setattr(registry, "FIGURES", dict(registry.FIGURES))
+    registry.figure("figX")(lambda out: seen.append(out) or [])
+    reproduce(tmp_path, figures=["figX"])
     assert seen == [tmp_path]
     with pytest.raises(ValueError):
-        rp.figure("figX")(lambda out: [])
+        registry.figure("figX")(lambda out: [])
 
 
 @pytest.mark.slow
 def test_full_default_run(tmp_path):
-    rp.reproduce(tmp_path)
+    reproduce(tmp_path)
     _, d3 = read_csv(tmp_path / "fig3.csv")
     assert d3.shape == (200, 11)
     # The run's own paper comparison against the published Fig. 10 values (an independent
@@ -109,6 +110,7 @@ def test_imports_do_not_load_matplotlib():
     import subprocess
     import sys
 
-    code = ("import sys, shallowmass.reproduce, shallowmass.plotting, shallowmass.commands.reproduce, "
+    code = ("import sys, shallowmass.reproduce, shallowmass.paper.reproduce, shallowmass.plotting, "
+            "shallowmass.commands.reproduce, "
             "shallowmass.green; sys.exit('matplotlib' in sys.modules)")
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0

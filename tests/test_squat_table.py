@@ -1,4 +1,4 @@
-"""Squat coefficients as table variables (shallowmass.squat_table): sweep, cache, error
+"""Squat coefficients as table variables (shallowmass.tables.squat): sweep, cache, error
 estimates, interpolation, hull tables, file integrity."""
 import math
 import warnings
@@ -9,8 +9,8 @@ import pytest
 from shallowmass.bem.ellipsoid import ellipsoid_body
 from shallowmass.errors import InputError, TableError
 from shallowmass.squat import squat_coefficients
-from shallowmass.squat_table import has_squat, squat_coefficient
-from shallowmass.sweep import Cell, SweepSpec, run_sweep, solve_cell
+from shallowmass.tables.squat import has_squat, squat_coefficient
+from shallowmass.tables.sweep import Cell, SweepSpec, run_sweep, solve_cell
 from shallowmass.tables import load_table
 
 SPEC = SweepSpec(L_over_B=(4.0, 8.0), B_over_d=(2.5,), h_over_d=(1.0, 1.2, 1.5, 2.0, 3.0), resolution=6)
@@ -123,7 +123,7 @@ def test_hull_table_holds_the_hulls_squat():
     # the KVLCC2-like hull (20x8 and its 10x4 coarse mesh): C_s, C_theta at the depth nodes
     # equal direct squat solves (linear pressure, docs/squat.md), error |fine - coarse|,
     # bow-down trim
-    from shallowmass.hull import SQUAT_PRESSURE, hull_table, offsets_pair
+    from shallowmass.tables.hull import SQUAT_PRESSURE, hull_table, offsets_pair
     from shallowmass.mesh import kvlcc2_like
 
     fine, coarse = offsets_pair(kvlcc2_like(), n_x=20, n_girth=8)

@@ -14,7 +14,7 @@ import xarray as xr
 
 from shallowmass.cli import main
 from shallowmass.errors import InputError
-from shallowmass.sweep import Cell, CacheWarning, SweepSpec, run_sweep, solver_id
+from shallowmass.tables.sweep import Cell, CacheWarning, SweepSpec, run_sweep, solver_id
 from shallowmass.tables import HEAVE_ZERO_REASON, load_table
 
 CALLS_ENV = "SHALLOWMASS_TEST_CALLS"
@@ -253,7 +253,7 @@ def test_table_resolution_is_richardson_of_two_solves():
 def test_table_levels_of_the_bem_solver():
     # 11/22 inside the grid; 14/28 at keel contact and in deep water, where the 11/22
     # estimate exceeded 0.5 % (docs/tables.md)
-    from shallowmass.sweep import _high_levels
+    from shallowmass.tables.sweep import _high_levels
 
     assert _high_levels(None, "table", 1.5) == (11, 22)
     assert _high_levels(None, "table", 1.0) == (14, 28)

@@ -25,7 +25,7 @@ def paper():
 
 
 def test_import_does_not_pull_in_the_solver():
-    code = ("import sys, shallowmass.tables, shallowmass.estimate, shallowmass.commands.estimate;"
+    code = ("import sys, shallowmass.tables, shallowmass.tables.estimate, shallowmass.commands.estimate;"
             "bad = [m for m in sys.modules if m.startswith(('shallowmass.bem', 'shallowmass.green', 'numba'))];"
             "print(bad)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -68,7 +68,7 @@ def test_sample_cells_regenerate_within_the_stated_error():
     # the same settings as the file's creation command on sample cells, with the solver
     # as it is now: within the table's own error estimate (the solver may have been
     # sped up since; measured 1e-5 relative after two bem optimisations)
-    from shallowmass.sweep import Cell, solve_cell
+    from shallowmass.tables.sweep import Cell, solve_cell
 
     for lb, bd, hd in ((4.0, 2.0, 1.5), (8.0, 3.0, 1.1)):
         res = solve_cell(Cell(L_over_B=lb, B_over_d=bd, h_over_d=hd, limits=("zero", "infinite"),

@@ -1,15 +1,13 @@
 """The paper-reproduction figures of the tables role (Figs. 6, 7, 9, 10, paper vs solver)."""
 import csv
-import math
 import pathlib
 
 import numpy as np
 import pytest
 
-pytest.importorskip("shallowmass.reproduce")
-from shallowmass import reproduce_paper as rp  # noqa: E402
-from shallowmass.reproduce import FIGURES  # noqa: E402
-from shallowmass.tables import KTable  # noqa: E402
+from shallowmass.paper import body_figures as rp
+from shallowmass.paper.registry import FIGURES
+from shallowmass.tables import KTable
 
 
 def test_figures_are_registered():

@@ -20,7 +20,7 @@ import warnings
 
 import numpy as np
 
-from .. import __version__
+from .. import LIMITS, __version__
 from .._threads import blas_threads_for
 from ..errors import AccuracyWarning, InputError, PhysicsError, UndefinedWarning, check_range
 from ..mesh import Mesh
@@ -29,7 +29,6 @@ from .images import FAMILY_WEIGHTS, MID_RATIO, NEAR_RATIO, flat_panels, image_tr
 from .regular import quadrature_points, regular_values
 from .result import MODES, SolveArrays
 
-LIMITS = ("zero", "infinite")
 #: Parity of the generalised normals n_1..n_6 under the mirror y → −y and x → −x.
 MODE_PARITY = {"y": (1, -1, 1, -1, 1, -1), "x": (-1, 1, 1, 1, -1, -1)}
 #: Exponent k of l^k in (2.27): number of rotational modes among (i, j).

@@ -53,7 +53,7 @@ def _hull(args):
     from ..errors import InputError
 
     if args.kvlcc2_like or args.offsets:
-        from ..hull import offsets_pair
+        from ..tables.hull import offsets_pair
         from ..mesh import kvlcc2_like, read_offsets_csv
 
         off = kvlcc2_like() if args.kvlcc2_like else read_offsets_csv(args.offsets)
@@ -83,7 +83,7 @@ def _clean(obj):
 
 def _estimate(args, table, L, B, d, Cb, depth):
     from ..errors import AccuracyWarning
-    from ..estimate import estimate_ship
+    from ..tables.estimate import estimate_ship
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", AccuracyWarning)
@@ -96,7 +96,7 @@ def _estimate(args, table, L, B, d, Cb, depth):
 
 def run(args):
     from ..errors import InputError
-    from ..tables import load_table
+    from ..tables.ktable import load_table
 
     hull = _hull(args)
     if (args.direct or args.write_hull_table) and hull is None:
@@ -105,7 +105,7 @@ def run(args):
         return _write_hull_table(args, hull)
     part = None
     if hull is not None:
-        from ..hull import particulars
+        from ..tables.hull import particulars
 
         part = particulars(hull[0], volume=hull[2])
     dims = {}
@@ -160,7 +160,7 @@ def _print_estimate(args, result):
 
 
 def _print_direct(args, hull, results):
-    from ..estimate import bem_ship
+    from ..tables.estimate import bem_ship
 
     fine, coarse, _, name = hull
     hds = [r["h_over_d"] for r in results]
@@ -195,7 +195,7 @@ def _print_direct(args, hull, results):
 
 
 def _write_hull_table(args, hull):
-    from ..hull import DEFAULT_H_OVER_D, hull_table
+    from ..tables.hull import DEFAULT_H_OVER_D, hull_table
 
     fine, coarse, volume, name = hull
     hds = args.h_over_d if args.h_over_d else DEFAULT_H_OVER_D
@@ -203,7 +203,7 @@ def _write_hull_table(args, hull):
     if any(getattr(args, k) is not None for k in ("L", "B", "d", "Cb")):
         import dataclasses
 
-        from ..hull import particulars
+        from ..tables.hull import particulars
 
         # the user's main dimensions (e.g. L_pp) for the table's single L/B, B/d node
         part = particulars(fine, volume=volume)

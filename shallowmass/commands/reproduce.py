@@ -14,7 +14,7 @@ def register(subparsers):
 
 
 def run(args):
-    from ..reproduce import reproduce
+    from ..paper.reproduce import reproduce
 
     reproduce(args.out, figures=args.figures, progress=lambda line: print(line, flush=True))
     return 0

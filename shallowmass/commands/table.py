@@ -45,7 +45,7 @@ def register(subparsers):
 
 def run(args):
     from ..fileio import check_writable
-    from ..tables import KTable
+    from ..tables.ktable import KTable
 
     # before any solving: an unwritable --out must not cost the sweep
     check_writable(args.out, "--out")
@@ -55,7 +55,7 @@ def run(args):
     if args.from_paper is not None:
         table = KTable.from_paper_csv(args.from_paper, creation_command=command)
     else:
-        from ..sweep import SweepSpec, run_sweep
+        from ..tables.sweep import SweepSpec, run_sweep
 
         spec = SweepSpec(L_over_B=tuple(args.L_over_B), B_over_d=tuple(args.B_over_d),
                          h_over_d=tuple(args.h_over_d), limits=tuple(args.limits),

@@ -1,0 +1,157 @@
+"""Shallow-water factors of a real ship from the ellipsoid charts (Kan & Haraguchi 1984, 3.8-3.9).
+
+A ship keeps its draft over most of its length while an ellipsoid's keel rises
+toward the ends, so at the same h/d the ellipsoid feels the bottom less. Equal fluid
+volume in the disturbed region 2L x B x h (paper 3.8) gives the effective depth
+
+    h_e/d = h/d - (C_b - pi/6)/2                                    (3.9)
+
+at which the ellipsoid charts (interpolated in L/B and B/d) are read.
+Importable without shallowmass.bem / green / numba.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+
+from ..errors import AccuracyWarning, InputError, check_range
+from .ktable import KTable, load_table
+
+MODES = {"zero": ("11", "22", "66"), "infinite": ("11", "22", "33", "66")}
+
+
+def cb_shift(Cb):
+    """The depth shift (C_b - pi/6)/2 [-] of paper (3.9): h_e/d = h/d - cb_shift(C_b).
+
+    The one place the shift is written; the table lookup of a ship (here), the maneuver
+    model (maneuver.inertia) and the environments (through maneuver) use it."""
+    return (Cb - math.pi / 6.0) / 2.0
+
+
+def effective_d_over_h(d_over_h, Cb):
+    """Effective depth coordinate d/h_e [-] of paper (3.9) for d/h [-] and block coefficient
+    Cb [-]: h_e/d = h/d - cb_shift(Cb) written in s = d/h, s_e = s/(1 - cb_shift(Cb) s);
+    deep water s = 0 stays 0 exactly. Plain arithmetic, so floats, numpy arrays and CasADi
+    symbols alike (the maneuver model's factor Function); no checks: callers check h/d
+    (> 1 or inf) at their entry point, where 1 - cb_shift s > 0 for every Cb in (0, 1]."""
+    return d_over_h / (1.0 - cb_shift(Cb) * d_over_h)
+
+
+def effective_h_over_d(h_over_d, Cb):
+    """Effective depth ratio h_e/d [-] of paper (3.9) for depth ratio h/d [-] and block
+    coefficient Cb [-] (0 < Cb <= 1). Vectorised; h/d = inf stays inf."""
+    Cb_arr = np.asarray(Cb, dtype=float)
+    if np.any(~np.isfinite(Cb_arr)) or np.any(Cb_arr <= 0) or np.any(Cb_arr > 1):
+        bad = Cb_arr[~((Cb_arr > 0) & (Cb_arr <= 1))].flat[0]
+        raise InputError(f"Cb = {bad:g} is outside the valid range (0, 1]")
+    h = np.asarray(h_over_d, dtype=float)
+    if np.any(np.isnan(h)) or np.any(h <= 0):
+        raise InputError(f"h_over_d = {h[~(h > 0)].flat[0]:g} is outside the valid range (0, inf]")
+    out = h - cb_shift(Cb_arr)
+    return float(out) if out.ndim == 0 else out
+
+
+def estimate_ship(L, B, d, Cb, depth, *, table: KTable | None = None, extrapolate: bool = False) -> dict:
+    """k_ij of a ship of length L [m], beam B [m], draft d [m], block coefficient Cb [-]
+    in water of depth ``depth`` [m] (inf: deep water), by the paper's method (3.9).
+
+    Returns a dict with the inputs, ``L_over_B``, ``B_over_d``, ``h_over_d``,
+    ``h_e_over_d``, per limit ``zero`` {k11, k22, k66} and ``infinite`` {k11, k22,
+    k33, k66}, ``table`` (its source), ``warnings`` (list of texts), ``outside`` (the
+    texts saying where the ship leaves the chart; empty inside) and ``extrapolated``
+    (True when values outside the chart were extrapolated). When the
+    ship is outside the chart (L/B, B/d beyond the table, or h_e/d below its first
+    node, e.g. h_e/d < 1) an AccuracyWarning is issued and the value is NaN, or the
+    table's documented linear extrapolation when ``extrapolate=True``.
+    """
+    L = check_range("L", L, 0, lo_open=True)
+    B = check_range("B", B, 0, lo_open=True)
+    d = check_range("d", d, 0, lo_open=True)
+    Cb = check_range("Cb", Cb, 0, 1, lo_open=True)
+    depth = check_range("depth", depth, d, allow_inf=True)  # h < d: the ship is aground
+    table = load_table() if table is None else table
+    LB, Bd, hd = L / B, B / d, depth / d
+    he = effective_h_over_d(hd, Cb)
+    notes, outside_notes = [], []
+    for name, v, nodes in (("L/B", LB, table.L_over_B), ("B/d", Bd, table.B_over_d)):
+        if v < nodes[0] or v > nodes[-1]:
+            outside_notes.append(f"{name} = {v:.3g} is outside the chart [{nodes[0]:g}, {nodes[-1]:g}]")
+    if he < 1.0:
+        outside_notes.append(f"h_e/d = {he:.3g} < 1: the equivalent ellipsoid would cut the bottom")
+    notes.extend(outside_notes)
+    result = {"L": L, "B": B, "d": d, "Cb": Cb, "depth": depth, "L_over_B": LB, "B_over_d": Bd,
+              "h_over_d": hd, "h_e_over_d": he, "table": table.source}
+    for limit, modes in MODES.items():
+        values = {}
+        for mode in modes:
+            if not table.defined(limit, mode):
+                values[f"k{mode}"] = math.nan
+                notes.append(f"k{mode} at limit {limit} is not in the table")
+                continue
+            h_min = table.h_range(limit, mode)[0]
+            outside = he < h_min or any(
+                v < nodes[0] or v > nodes[-1] for v, nodes in ((LB, table.L_over_B), (Bd, table.B_over_d)))
+            if outside and not extrapolate:
+                values[f"k{mode}"] = math.nan
+            else:
+                values[f"k{mode}"] = table.k(limit, mode, LB, Bd, he, extrapolate=outside)
+            if he < h_min <= hd and he >= 1.0:
+                text = f"h_e/d = {he:.3g} is below the table's first node {h_min:g} for k{mode} ({limit})"
+                notes.append(text)
+                outside_notes.append(text)
+        result[limit] = values
+    if notes:
+        action = ("values are linear extrapolations of the chart" if extrapolate
+                  else "values outside the chart are NaN; pass extrapolate=True (CLI --extrapolate) for an extrapolation")
+        notes.append(action)
+        for text in notes:
+            warnings.warn(text, AccuracyWarning, stacklevel=2)
+    result["warnings"] = notes
+    result["outside"] = outside_notes
+    result["extrapolated"] = bool(outside_notes) and extrapolate
+    return result
+
+
+def bem_ship(mesh, h_over_d_values, *, limits=("zero", "infinite")) -> dict:
+    """The direct way: k_ij of the ship's own hull ``mesh`` (shallowmass.mesh.Mesh of the
+    wetted surface, solver frame, draft d = max z) from the BEM at each h/d [-] in
+    ``h_over_d_values`` (> 1, or inf: k = 1). Returns {h_over_d: {limit: {"k11", "k22",
+    "k33", "k66"}}} with NaN where undefined (K = 0 heave), plus key "panels".
+    Through :func:`shallowmass.tables.hull.hull_table` (one deep-water solve shared by every
+    depth); imports the solver lazily.
+    """
+    from .hull import hull_table
+
+    hds = [check_range("h_over_d", hd, 1.0, lo_open=True, allow_inf=True) for hd in h_over_d_values]
+    finite = sorted({hd for hd in hds if math.isfinite(hd)})
+    out = {"panels": int(mesh.n_panels_full)}
+    tab = hull_table(mesh, h_over_d=finite, limits=limits, progress=False) if finite else None
+    for hd in hds:
+        out[hd] = {}
+        for lim in limits:
+            if math.isinf(hd):  # deep water: k = 1 by definition (2.28)
+                out[hd][lim] = {f"k{m}": 1.0 for m in ("11", "22", "33", "66")}
+                continue
+            k = tab.dataset["k"].sel(limit=lim, h_over_d=hd)
+            out[hd][lim] = {f"k{m}": float(k.sel(pair=m)[0, 0]) for m in ("11", "22", "33", "66")}
+    return out
+
+
+def compare_ship(mesh, L, B, d, Cb, h_over_d_values, *, table: KTable | None = None) -> list:
+    """Rows comparing the chart estimate (3.9) with the BEM on the hull at each h/d:
+    dicts with h_over_d, h_e_over_d, limit, quantity, estimate, bem, rel_difference."""
+    direct = bem_ship(mesh, h_over_d_values)
+    rows = []
+    for hd in h_over_d_values:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", AccuracyWarning)
+            est = estimate_ship(L, B, d, Cb, hd * d, table=table)
+        for limit, modes in MODES.items():
+            for m in modes:
+                e, b = est[limit][f"k{m}"], direct[float(hd)][limit][f"k{m}"]
+                rows.append({"h_over_d": float(hd), "h_e_over_d": est["h_e_over_d"], "limit": limit,
+                             "quantity": f"k{m}", "estimate": e, "bem": b,
+                             "rel_difference": (e - b) / b if b else math.nan})
+    return rows

@@ -1,0 +1,597 @@
+"""Sweep ellipsoid cells over (L/B, B/d, h/d) with the BEM into a :class:`KTable`.
+
+Cells are ellipsoids with c = d = 1 m, b = B/2, a = L/2. One cell = one mesh at one
+h/d solved for every requested limit at once (the solver's single assembly); the deep
+reference mu_deep is one extra cell (h/d = inf) per (L/B, B/d). k itself comes from
+each cell's own deep reference on the same mesh (the solver's k = mu(h)/mu(inf)),
+so discretisation errors common to both largely cancel.
+
+Execution: local processes (concurrent.futures) by default, a Dask distributed
+cluster with ``scheduler=ADDRESS`` (optional extra ``dask``, imported lazily), or
+in-process with ``workers=1``. A cache directory makes sweeps resumable: one JSON
+file per cell, named by a sha256 of every parameter that changes the result (cell
+geometry, depth, limits, resolution, solver name and version), written atomically
+and checksummed; a corrupt cache file is detected and the cell recomputed.
+
+The solver is any callable ``solver(a, b, c, *, h_over_d, limits, resolution)``
+returning the Dataset of ``shallowmass.bem.solve_ellipsoid`` (variables mu, k,
+mu_error, defined over (limit, i, j); attrs panels, reasons). None means
+``shallowmass.bem.solve_ellipsoid``, imported only inside the workers.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import contextlib
+import dataclasses
+import hashlib
+import json
+import math
+import multiprocessing
+import os
+import pathlib
+import time
+import warnings
+
+import numpy as np
+
+from .. import LIMITS, __version__
+from ..errors import CacheWarning, InputError, ShallowmassError, check_range  # noqa: F401 (CacheWarning re-exported)
+from ..resolution import RESOLUTION_RANGE, check_resolution
+from .format import HEAVE_ZERO_REASON, make_dataset
+from .io import atomic_write
+from .ktable import KTable
+
+CACHE_FORMAT = 1
+#: |mu_ij(inf)| below this fraction of sqrt(mu_ii mu_jj) is a zero by symmetry
+ZERO_BY_SYMMETRY = 1e-6
+
+
+
+PAPER_PAIRS = ("11", "22", "33", "66")
+ALL_PAIRS = tuple(f"{i}{j}" for i in range(1, 7) for j in range(i, 7))
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class SweepSpec:
+    """The grid of a sweep. Ratios [-]; ``h_over_d`` finite values >= 1 (deep water is
+    always added); ``resolution`` as the solver takes it ("default", "high", "table" or an
+    integer N in shallowmass.resolution.RESOLUTION_RANGE)."""
+
+    L_over_B: tuple = (4.0, 6.0, 8.0)
+    B_over_d: tuple = (2.0, 2.5, 3.0)
+    h_over_d: tuple = (1.00, 1.10, 1.25, 1.50, 2.50, 5.00)
+    limits: tuple = LIMITS
+    all_pairs: bool = False
+    resolution: object = "default"
+
+    def __post_init__(self):
+        for name, lo in (("L_over_B", 0.0), ("B_over_d", 0.0), ("h_over_d", 1.0)):
+            vals = tuple(sorted({check_range(name, v, lo, lo_open=(lo == 0.0)) for v in getattr(self, name)}))
+            if not vals:
+                raise InputError(f"{name} is empty; give at least one value")
+            object.__setattr__(self, name, vals)
+        lim = (self.limits,) if isinstance(self.limits, str) else tuple(self.limits)
+        if not lim or any(x not in LIMITS for x in lim):
+            raise InputError(f"limits = {self.limits!r} is not valid; expected a non-empty subset of {LIMITS}")
+        object.__setattr__(self, "limits", tuple(x for x in LIMITS if x in lim))
+        if isinstance(self.resolution, (int, np.integer)) and not isinstance(self.resolution, bool):
+            object.__setattr__(self, "resolution", check_resolution(self.resolution))
+        elif self.resolution not in ("default", "high", "table", None):
+            lo, hi = RESOLUTION_RANGE
+            raise InputError(f"resolution = {self.resolution!r} is not valid; expected 'default', 'high', "
+                             f"'table' or an integer N in [{lo}, {hi}]")
+
+    @property
+    def pairs(self):
+        return ALL_PAIRS if self.all_pairs else PAPER_PAIRS
+
+    def cells(self):
+        """Every cell: the finite depths, then one deep cell per (L/B, B/d)."""
+        out = []
+        for lb in self.L_over_B:
+            for bd in self.B_over_d:
+                for hd in self.h_over_d + (math.inf,):
+                    out.append(Cell(L_over_B=lb, B_over_d=bd, h_over_d=hd, limits=self.limits,
+                                    resolution=self.resolution))
+        return out
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Cell:
+    """One solve: ellipsoid semi-axes a = L/2, b = B/2, c = d = 1 [m] at depth h/d [-]."""
+
+    L_over_B: float
+    B_over_d: float
+    h_over_d: float
+    limits: tuple
+    resolution: object
+
+    @property
+    def axes(self):
+        """(a, b, c) [m] with d = c = 1 m."""
+        b = self.B_over_d / 2.0  # B = 2b with d = c = 1 m
+        return (self.L_over_B * b, b, 1.0)  # L = 2a = (L/B) 2b
+
+    def key(self, solver_id: str) -> str:
+        """sha256 of every parameter that changes this cell's result."""
+        a, b, c = self.axes
+        payload = {"cache_format": CACHE_FORMAT, "a": repr(a), "b": repr(b), "c": repr(c),
+                   "h_over_d": repr(self.h_over_d), "limits": list(self.limits),
+                   "resolution": repr(self.resolution), "solver": solver_id,
+                   "shallowmass_version": __version__}
+        return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
+
+
+# ------------------------------------------------------------------- one cell
+def _default_solver():
+    from ..bem import solve_ellipsoid  # only here: tables must not import the solver
+
+    return solve_ellipsoid
+
+
+#: The named resolutions that the sweep solves as a Richardson pair (N, 2N).
+RICHARDSON_RESOLUTIONS = ("high", "table")
+
+
+def _high_levels(solver, resolution="high", h_over_d=2.0):
+    """(N, 2N): the two resolutions of the sweep's Richardson step for resolution
+    "high" (bem HIGH_RESOLUTION) or "table" (bem TABLE_RESOLUTION, or
+    TABLE_RESOLUTION_EDGE at h/d = 1 and in deep water: bem.ellipsoid.richardson_base);
+    a custom solver gives them as attributes ``high_resolution`` / ``table_resolution``."""
+    if solver is None:
+        from ..bem.ellipsoid import richardson_base
+
+        n = richardson_base(resolution, h_over_d)
+    else:
+        n = int(getattr(solver, f"{resolution}_resolution", 16 if resolution == "high" else 11))
+    return (n, 2 * n)
+
+
+def solver_id(solver) -> str:
+    """Name + version + resolution settings of a solver callable, part of every cache key."""
+    if solver is None:
+        from ..bem import ellipsoid as ell
+
+        ver = getattr(ell, "SOLVER_VERSION", __version__)
+        return (f"shallowmass.bem.solve_ellipsoid@{ver};default={ell.DEFAULT_RESOLUTION};"
+                f"high={_high_levels(None)};table={_high_levels(None, 'table')}/"
+                f"{_high_levels(None, 'table', math.inf)};grading={ell.GRADING};squat=1")
+    name = f"{getattr(solver, '__module__', '?')}.{getattr(solver, '__qualname__', repr(solver))}"
+    return (f"{name}@{getattr(solver, 'version', '')};high={_high_levels(solver)};"
+            f"table={_high_levels(solver, 'table')}")
+
+
+def _finite_or_none(a):
+    a = np.asarray(a, dtype=float)
+    return [[None if not math.isfinite(v) else float(v) for v in row] for row in a]
+
+
+def solve_cell(cell: Cell, solver=None) -> dict:
+    """Solve one cell and return a JSON-ready dict: per limit 6x6 ``mu``, ``k``,
+    ``mu_error``, ``k_error`` (None where undefined), plus panels, reasons, seconds.
+
+    resolution "high" or "table": two solves at N and 2N (panels x4) and Richardson extrapolation
+    of mu and of k itself, X_R = X_2N + (X_2N - X_N)/3 (second-order convergence of the
+    panel method, docs/bem.md); the error estimate is |X_2N - X_R|, the error of the
+    finer solve, a conservative bound for X_R. Other resolutions: one solve; the error
+    comes from the solver's ``mu_error`` (NaN if it gives none).
+    """
+    try:
+        return _solve_cell(cell, solver)
+    except ShallowmassError as exc:
+        # name the cell: a sweep error must say where it happened (same type, picklable)
+        raise type(exc)(f"cell L/B = {cell.L_over_B:g}, B/d = {cell.B_over_d:g}, h/d = {cell.h_over_d:g}: "
+                        f"{exc}") from None
+
+
+def _solve_cell(cell, solver):
+    fn = _default_solver() if solver is None else solver
+    a, b, c = cell.axes
+    t0 = time.perf_counter()
+    # squat (shallowmass.tables.squat) from the same solves' K = 0 surge potential
+    squat = solver is None and "zero" in cell.limits
+    pk = {"return_potentials": True} if squat else {}
+    with warnings.catch_warnings():
+        # undefined entries and keel-contact accuracy are recorded per cell instead
+        warnings.simplefilter("ignore")
+        if cell.resolution in RICHARDSON_RESOLUTIONS:
+            n1, n2 = _high_levels(solver, cell.resolution, cell.h_over_d)
+            coarse = fn(a, b, c, h_over_d=cell.h_over_d, limits=cell.limits, resolution=n1, **pk)
+            ds = fn(a, b, c, h_over_d=cell.h_over_d, limits=cell.limits, resolution=n2, **pk)
+        else:
+            coarse, n1 = None, None
+            n2 = cell.resolution
+            ds = fn(a, b, c, h_over_d=cell.h_over_d, limits=cell.limits, resolution=cell.resolution, **pk)
+        if squat:
+            from ..bem.ellipsoid import default_resolution
+            from ..squat import ellipsoid_cell_squat
+
+            if n2 == "default":
+                n2 = default_resolution(a, b, c, cell.h_over_d)
+            squat = ellipsoid_cell_squat(a, b, c, h_over_d=cell.h_over_d, fine=ds, n_fine=int(n2), coarse=coarse,
+                                         n_coarse=n1)
+    seconds = time.perf_counter() - t0
+    out = {"limits": list(cell.limits), "seconds": seconds,
+           "panels": int(ds.attrs.get("panels", 0)),
+           "panels_coarse": None if coarse is None else int(coarse.attrs.get("panels", 0)),
+           "reasons": json.loads(ds.attrs.get("reasons", "{}") or "{}")}
+    if squat:
+        out["squat"] = squat
+    deep_cell = not math.isfinite(cell.h_over_d)
+    for lim in cell.limits:
+        mu = np.asarray(ds["mu"].sel(limit=lim).values, dtype=float)
+        k = np.asarray(ds["k"].sel(limit=lim).values, dtype=float) if "k" in ds else np.full((6, 6), np.nan)
+        if coarse is not None:
+            mu_c = np.asarray(coarse["mu"].sel(limit=lim).values, dtype=float)
+            k_c = np.asarray(coarse["k"].sel(limit=lim).values, dtype=float)
+            mu_r, k_r = mu + (mu - mu_c) / 3.0, k + (k - k_c) / 3.0
+            mu_err, k_err = np.abs(mu - mu_r), np.abs(k - k_r)
+            mu, k = mu_r, k_r
+        else:
+            mu_err = (np.asarray(ds["mu_error"].sel(limit=lim).values, dtype=float)
+                      if "mu_error" in ds else np.full((6, 6), np.nan))
+            if deep_cell:
+                k_err = np.zeros((6, 6))  # k = 1 by definition in deep water
+            else:
+                # no error of the same-mesh deep reference: take its relative error equal
+                # to the finite-depth one (same panels) and add them, a conservative bound
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    k_err = 2.0 * np.abs(k) * np.abs(mu_err / mu)
+        if deep_cell:
+            k_err = np.where(np.isfinite(k), 0.0, np.nan)
+        if "mu_deep" in ds:
+            # off-diagonal entries that vanish by symmetry have mu_deep ~ 1e-9 of the
+            # diagonal: their ratio is noise, not a factor
+            mud = np.asarray(ds["mu_deep"].sel(limit=lim).values, dtype=float)
+            dd = np.sqrt(np.abs(np.diag(mud))[:, None] * np.abs(np.diag(mud))[None, :])
+            with np.errstate(invalid="ignore"):
+                noise = ~(np.abs(mud) > ZERO_BY_SYMMETRY * dd)
+            k = np.where(noise, np.nan, k)
+            k_err = np.where(noise, np.nan, k_err)
+        out[lim] = {"mu": _finite_or_none(mu), "k": _finite_or_none(k),
+                    "mu_error": _finite_or_none(mu_err), "k_error": _finite_or_none(k_err)}
+    return out
+
+
+# -------------------------------------------------------------------- cache
+def _cache_path(cache_dir, cell, sid):
+    return pathlib.Path(cache_dir) / f"cell-{cell.key(sid)}.json"
+
+
+def read_cache(path: pathlib.Path, key: str):
+    """The cached result, or None if missing or corrupt (bad JSON, checksum or key)."""
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        body = doc["result"]
+        ok = (doc.get("key") == key and doc.get("cache_format") == CACHE_FORMAT and
+              doc.get("sha256") == hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest())
+    except FileNotFoundError:
+        return None
+    except (OSError, ValueError, KeyError, TypeError, UnicodeDecodeError):
+        ok = False
+    if not ok:
+        warnings.warn(f"cache file {path} is corrupt; the cell is recomputed", CacheWarning, stacklevel=2)
+        return None
+    return body
+
+
+def write_cache(path: pathlib.Path, key: str, cell: Cell, result: dict) -> None:
+    doc = {"cache_format": CACHE_FORMAT, "key": key, "cell": dataclasses.asdict(cell) | {"h_over_d": repr(cell.h_over_d)},
+           "sha256": hashlib.sha256(json.dumps(result, sort_keys=True).encode()).hexdigest(), "result": result}
+    text = json.dumps(doc, sort_keys=True, allow_nan=False)
+    atomic_write(path, lambda tmp: pathlib.Path(tmp).write_text(text, encoding="utf-8"))
+
+
+# --------------------------------------------------------------------- run
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+
+
+@contextlib.contextmanager
+def _single_thread_env():
+    """Set the thread variables to 1 while worker processes are started.
+
+    They must be in the environment before a worker imports numpy (OpenBLAS reads them
+    once, at load) and numba: a forked worker inherits a parent that has already loaded
+    both with one thread per core, and on 2 shared cores two workers x 2 threads each
+    ran a cell 2-9x slower (measured: docs/tables.md). Workers are therefore spawned,
+    with these variables set, and the parent's environment is restored afterwards."""
+    saved = {v: os.environ.get(v) for v in _THREAD_VARS}
+    for v in _THREAD_VARS:
+        os.environ[v] = "1"
+    try:
+        yield
+    finally:
+        for v, val in saved.items():
+            if val is None:
+                os.environ.pop(v, None)
+            else:
+                os.environ[v] = val
+
+
+def _worker_init():
+    # belt and braces (e.g. a pool created by the caller): numba's runtime thread count
+    for var in _THREAD_VARS:
+        os.environ.setdefault(var, "1")
+    import signal
+    import sys
+
+    if "numba" in sys.modules:
+        sys.modules["numba"].set_num_threads(1)
+    # Ctrl-C reaches the whole process group: the parent handles it (one line, exit 130)
+    # and ends the workers; without this each worker printed its own traceback
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _exit_with_parent()
+
+
+def _exit_with_parent():
+    """End this worker when the process that started it dies (SIGKILL included), instead
+    of computing on under PID 1: Linux delivers SIGKILL on the parent's death
+    (PR_SET_PDEATHSIG); everywhere a daemon thread also waits on the parent's sentinel
+    (a pipe that closes with the parent) and leaves with os._exit."""
+    import threading
+
+    parent = multiprocessing.parent_process()
+    ppid = os.getppid()
+    try:
+        import ctypes
+        import signal
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != ppid or (parent is not None and not parent.is_alive()):
+        os._exit(1)  # the parent died before the request took effect
+
+    def watch():
+        if parent is not None:
+            from multiprocessing.connection import wait
+
+            wait([parent.sentinel])
+        else:  # not started by multiprocessing: poll the parent id
+            while os.getppid() == ppid:
+                time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="shallowmass-parent-watch", daemon=True).start()
+
+
+def _cached_solve(cell, solver, cache_dir, sid):
+    """Worker entry: solve and (if caching) write the cell's file from the worker, so a
+    sweep interrupted at any point keeps every finished cell."""
+    result = solve_cell(cell, solver)
+    if cache_dir is not None:
+        write_cache(_cache_path(cache_dir, cell, sid), cell.key(sid), cell, result)
+    return result
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C during a sweep; the message says what was kept and how to resume."""
+
+
+#: Seconds to wait for a Dask scheduler's first worker (run_sweep scheduler_timeout).
+SCHEDULER_TIMEOUT = 60.0
+
+
+def run_sweep(spec: SweepSpec, *, solver=None, workers=None, scheduler=None, cache=None,
+              progress=True, creation_command="", scheduler_timeout=SCHEDULER_TIMEOUT) -> KTable:
+    """Solve every cell of ``spec`` (skipping cells found in ``cache``) and assemble the table.
+
+    workers: local processes (None: os.cpu_count(); 1: in this process). They end when
+        this process dies, even by SIGKILL.
+    scheduler: Dask distributed scheduler address (or a ``distributed.Client``).
+    scheduler_timeout: seconds [> 0] to wait for the scheduler and for its first worker
+        (InputError naming the address and the worker count when none comes).
+    cache: directory for per-cell results (created if missing); None: no cache. A
+        relative path is resolved here, on the client, and with a scheduler the workers
+        are asked whether they see it; if not, this process writes the cells itself.
+
+    Ctrl-C raises SweepInterrupted (a KeyboardInterrupt) whose message says how many
+    cells are kept and how to resume; worker processes are ended.
+    """
+    if workers is not None:
+        workers = int(check_range("workers", workers, 1))
+    scheduler_timeout = check_range("scheduler_timeout", scheduler_timeout, 0.0, lo_open=True)
+    if cache is not None:
+        if str(cache) == "":
+            raise InputError("cache = '' is not a directory name; give a directory path or None")
+        cache = pathlib.Path(cache).expanduser().resolve()
+    sid = solver_id(solver)
+    cells = spec.cells()
+    results = {}
+    todo = []
+    for cell in cells:
+        hit = read_cache(_cache_path(cache, cell, sid), cell.key(sid)) if cache is not None else None
+        if hit is None:
+            todo.append(cell)
+        else:
+            results[cell] = hit
+    if cache is not None:
+        pathlib.Path(cache).mkdir(parents=True, exist_ok=True)
+    # longest cells first (finest meshes: keel contact, then the shallowest depths), so
+    # that no worker is left with a long cell while the others idle at the end
+    todo.sort(key=lambda c: (c.h_over_d != 1.0, math.isinf(c.h_over_d), c.h_over_d))
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=len(cells), initial=len(results), desc="cells", unit="cell", disable=not progress)
+    t0 = time.perf_counter()
+    try:
+        if todo and scheduler is not None:
+            _run_dask(todo, solver, cache, sid, scheduler, results, bar, scheduler_timeout)
+        elif todo and (workers == 1 or len(todo) == 1):
+            for cell in todo:
+                results[cell] = _cached_solve(cell, solver, cache, sid)
+                bar.update()
+        elif todo:
+            _run_pool(todo, solver, cache, sid, workers, results, bar)
+    except KeyboardInterrupt:
+        bar.close()
+        kept = (f"{len(results)} of {len(cells)} cells are saved in the cache {cache}; rerun the same "
+                "command to resume" if cache is not None else
+                f"{len(results)} of {len(cells)} cells were done and none is kept (no cache); pass "
+                "--cache DIR (cache=DIR) to make the sweep resumable")
+        raise SweepInterrupted(f"interrupted: {kept}") from None
+    finally:
+        bar.close()
+    wall = time.perf_counter() - t0
+    return assemble(spec, results, solver_name=sid, creation_command=creation_command,
+                    wall_seconds=wall, solved=len(todo))
+
+
+def _run_pool(todo, solver, cache, sid, workers, results, bar):
+    """Local spawned processes. On any exception (a failed cell, Ctrl-C) the queued
+    cells are cancelled and the workers ended at once, instead of waiting for the
+    whole sweep in the executor's shutdown."""
+    ctx = multiprocessing.get_context("spawn")
+    pool = cf.ProcessPoolExecutor(max_workers=workers or os.cpu_count(), mp_context=ctx,
+                                  initializer=_worker_init)
+    try:
+        with _single_thread_env():  # the workers are spawned by submit()
+            futures = {pool.submit(_cached_solve, cell, solver, cache, sid): cell for cell in todo}
+        for fut in cf.as_completed(futures):
+            results[futures[fut]] = fut.result()
+            bar.update()
+    except BaseException:
+        procs = list(getattr(pool, "_processes", {}).values())  # not public: no other handle
+        pool.shutdown(wait=False, cancel_futures=True)
+        for proc in procs:
+            with contextlib.suppress(Exception):
+                proc.terminate()
+        for proc in procs:
+            with contextlib.suppress(Exception):
+                proc.join(5.0)
+        raise
+    pool.shutdown(wait=True)
+
+
+def _probe_cache(path, token):
+    """On a worker: does this host see the client's cache directory (the token file)?"""
+    import socket
+
+    return socket.gethostname(), (pathlib.Path(path) / token).is_file()
+
+
+def _run_dask(todo, solver, cache, sid, scheduler, results, bar, timeout):
+    try:
+        from dask.distributed import Client, as_completed
+    except ImportError:
+        raise InputError(f"scheduler = {scheduler!r} needs Dask: install the extra with "
+                         "`pip install 'shallowmass[dask]'`") from None
+    own = not hasattr(scheduler, "submit")
+    if own:
+        try:
+            client = Client(scheduler, timeout=timeout)
+        except (OSError, TimeoutError) as exc:
+            raise InputError(f"scheduler = {scheduler!r}: no Dask scheduler answered within {timeout:g} s "
+                             f"({type(exc).__name__}); check the address or raise --scheduler-timeout") from None
+    else:
+        client = scheduler
+    try:
+        try:
+            client.wait_for_workers(1, timeout=timeout)
+        except TimeoutError:
+            n = len(client.scheduler_info().get("workers", {}))
+            raise InputError(f"scheduler = {client.scheduler.address!r} has {n} workers after waiting "
+                             f"{timeout:g} s for the first; start workers (`dask worker "
+                             f"{client.scheduler.address}`) or raise --scheduler-timeout") from None
+        worker_cache = cache
+        if cache is not None:
+            worker_cache = _shared_cache(client, cache)
+        futures = [client.submit(_cached_solve, cell, solver, worker_cache, sid, pure=False) for cell in todo]
+        index = {f.key: cell for f, cell in zip(futures, todo)}
+        for fut in as_completed(futures):
+            cell = index[fut.key]
+            results[cell] = fut.result()
+            if cache is not None and worker_cache is None:  # the workers cannot write it: we do
+                write_cache(_cache_path(cache, cell, sid), cell.key(sid), cell, results[cell])
+            bar.update()
+    finally:
+        if own:
+            client.close()
+
+
+def _shared_cache(client, cache):
+    """``cache`` if every worker sees it (a token file written here), else None with a
+    CacheWarning: the cells are then written by the client as they arrive."""
+    import secrets
+
+    token = f".shallowmass-probe-{secrets.token_hex(8)}"
+    probe = pathlib.Path(cache) / token
+    probe.write_text("probe\n", encoding="utf-8")
+    try:
+        seen = client.run(_probe_cache, str(cache), token)
+    finally:
+        with contextlib.suppress(OSError):
+            probe.unlink()
+    blind = [addr for addr, (_, ok) in seen.items() if not ok]
+    if not blind:
+        return cache
+    warnings.warn(f"cache {cache} is not visible from {len(blind)} of {len(seen)} Dask workers (e.g. "
+                  f"{blind[0]}, host {seen[blind[0]][0]}): it is not a shared directory; the cells are "
+                  "written by this process as they arrive", CacheWarning, stacklevel=3)
+    return None
+
+
+def assemble(spec: SweepSpec, results: dict, *, solver_name: str, creation_command: str = "",
+             wall_seconds: float = math.nan, solved: int = 0) -> KTable:
+    """Build the KTable from per-cell results (dict Cell -> solve_cell output)."""
+    pairs = spec.pairs
+    nL, nB, nH = len(spec.L_over_B), len(spec.B_over_d), len(spec.h_over_d)
+    k = np.full((2, len(pairs), nL, nB, nH), np.nan)
+    k_err = np.full_like(k, np.nan)
+    mu = np.full((2, len(pairs), nL, nB), np.nan)
+    mu_err = np.full_like(mu, np.nan)
+    panels = np.zeros((nL, nB, nH), dtype=np.int64)
+    panels_deep = np.zeros((nL, nB), dtype=np.int64)
+    reasons_seen = {}
+    seconds = 0.0
+    for cell, res in results.items():
+        ia, ib = spec.L_over_B.index(cell.L_over_B), spec.B_over_d.index(cell.B_over_d)
+        deep = math.isinf(cell.h_over_d)
+        seconds += res.get("seconds", 0.0)
+        for key, text in res.get("reasons", {}).items():
+            lim, i, j = key.split(",")
+            reasons_seen.setdefault((lim, f"{min(i, j)}{max(i, j)}"), text)
+        for il, lim in enumerate(LIMITS):
+            if lim not in res:
+                continue
+            r = {name: np.array(res[lim][name], dtype=float) for name in ("mu", "k", "mu_error", "k_error")}
+            for ip, pair in enumerate(pairs):
+                i, j = int(pair[0]) - 1, int(pair[1]) - 1
+                if deep:
+                    mu[il, ip, ia, ib], mu_err[il, ip, ia, ib] = r["mu"][i, j], r["mu_error"][i, j]
+                else:
+                    ih = spec.h_over_d.index(cell.h_over_d)
+                    k[il, ip, ia, ib, ih], k_err[il, ip, ia, ib, ih] = r["k"][i, j], r["k_error"][i, j]
+        if deep:
+            panels_deep[ia, ib] = res.get("panels", 0)
+        else:
+            panels[ia, ib, spec.h_over_d.index(cell.h_over_d)] = res.get("panels", 0)
+    reason = []
+    for il, lim in enumerate(LIMITS):
+        row = []
+        for ip, pair in enumerate(pairs):
+            if lim not in spec.limits:
+                row.append(f"not computed (limits = {list(spec.limits)})")
+            elif np.any(np.isfinite(k[il, ip])):
+                row.append("")
+            elif (lim, pair) == ("zero", "33") or "no solution" in reasons_seen.get((lim, pair), ""):
+                row.append(HEAVE_ZERO_REASON)
+            elif (lim, pair) in reasons_seen:
+                row.append(reasons_seen[(lim, pair)])
+            else:
+                row.append("zero by the ellipsoid's symmetry (no k defined)")
+        reason.append(row)
+    # short, comma-free text for the CSV column; the full solver id is in solver_settings
+    src = [[f"numerical shallowmass BEM resolution={spec.resolution}" for _ in pairs] for _ in LIMITS]
+    settings = {"solver": solver_name, "resolution": spec.resolution, "limits": list(spec.limits),
+                "ellipsoid": "c = d = 1 m, b = B/2, a = L/2", "k": "per cell mu(h)/mu(inf) on the same mesh",
+                "cells": len(results), "cells_solved_now": solved, "cpu_seconds_cells": seconds,
+                "wall_seconds": wall_seconds}
+    ds = make_dataset(L_over_B=spec.L_over_B, B_over_d=spec.B_over_d, h_over_d=spec.h_over_d, pairs=pairs,
+                      k=k, k_error=k_err, mu_deep=mu, mu_deep_error=mu_err, panels=panels,
+                      panels_deep=panels_deep, reason=reason, mu_deep_source=src, source="shallowmass BEM",
+                      solver_settings=settings, creation_command=creation_command)
+    from .squat import sweep_squat_variables
+
+    return KTable(sweep_squat_variables(ds, spec, results))
