@@ -66,7 +66,10 @@ def _module_files(name: str) -> list[pathlib.Path]:
 
 def _code_files() -> list[pathlib.Path]:
     files = list(_CODE)
-    for name in ("shallowmass.tables", "shallowmass.squat_table"):
+    # the package holds the table and squat-table modules (the old shallowmass.squat_table
+    # path is an alias of shallowmass.tables.squat: naming it would make the key depend on
+    # whether the alias was imported)
+    for name in ("shallowmass.tables",):
         files += [f for f in _module_files(name) if f not in files]
     return files
 
