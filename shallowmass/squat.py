@@ -1229,8 +1229,9 @@ def ellipsoid_cell_squat(a, b, c, *, h_over_d, fine, n_fine, coarse=None, n_coar
     if cc is None:
         x, err = f, np.full(4, np.nan)
     else:
-        x = f + (f - cc) / 3.0
-        err = np.abs(f - x)
+        from .resolution import richardson
+
+        x, err = richardson(cc, f)
 
     def clean(v):
         return None if not math.isfinite(v) else float(v)

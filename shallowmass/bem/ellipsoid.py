@@ -3,7 +3,9 @@
 The panel method converges at second order in panel size for these bodies (measured:
 docs/bem.md), so with N the mesh resolution (about N² panels per quadrant) the error
 behaves like C/N². Two meshes N and 2N (panels ×4) give the Richardson value
-μ_R = μ_2N + (μ_2N − μ_N)/3 and the error estimate |μ_2N − μ_R| of the fine solve.
+X_R = X_2N + (X_2N − X_N)/3 of every quantity X (μ, μ_deep and k itself) and the error
+estimate |X_2N − X_R| of the fine solve: shallowmass.resolution.richardson, the one
+Richardson step of the package.
 """
 from __future__ import annotations
 
@@ -13,7 +15,8 @@ import time
 import numpy as np
 
 from ..errors import InputError, check_range
-from ..resolution import RESOLUTION_RANGE, check_resolution
+from ..resolution import RESOLUTION_RANGE, RICHARDSON_ORDER, check_resolution
+from ..resolution import richardson as _richardson
 from .solver import LIMITS, solve
 
 #: Default mesh resolution N of shallowmass.mesh.bodies.ellipsoid_mesh (≈ N² panels per
@@ -156,18 +159,35 @@ def solve_ellipsoid(a, b, c, *, h_over_d=math.inf, limits=LIMITS, resolution="de
     return ds
 
 
-def richardson(coarse, fine, *, order=2.0, elapsed=None):
-    """Richardson extrapolation of two solves with panel size ratio 2 (panels ×4):
-    X_R = X_f + (X_f − X_c)/(2^p − 1) for added_mass, mu, mu_deep and k; mu_error =
-    |mu_f − mu_R|, the error estimate of the fine solve (a conservative bound for X_R)."""
-    f = 1.0 / (2.0 ** order - 1.0)
+def richardson(coarse, fine, *, order=RICHARDSON_ORDER, elapsed=None):
+    """Richardson extrapolation of two solves with panel size ratio 2 (panels ×4).
+
+    Each of added_mass, mu, mu_deep and k is extrapolated itself with
+    :func:`shallowmass.resolution.richardson`, X_R = X_f + (X_f − X_c)/(2^p − 1) — k as
+    the ratio the solver forms on each mesh, the same step as the table sweep (the ratio
+    of the extrapolated μ differs by ≤ 6.8e-5 relative on the table grid, docs/tables.md).
+
+    Parameters
+    ----------
+    coarse, fine : xarray.Dataset
+        :func:`shallowmass.bem.solve` results on the meshes N and 2N of one body.
+    order : float
+        Convergence order p in panel size (default 2, docs/bem.md).
+    elapsed : float, optional
+        Wall time of both solves [s], stored as attribute ``elapsed_total``.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``fine`` with the extrapolated values, ``mu_error`` = |mu_f − mu_R| (the error
+        estimate of the fine solve, a conservative bound for mu_R), attributes
+        ``panels`` (of the fine mesh) and ``richardson``.
+    """
     out = fine.copy(deep=True)
-    for var in ("added_mass", "mu", "mu_deep"):
-        out[var] = fine[var] + f * (fine[var] - coarse[var])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        out["k"] = out["mu"] / out["mu_deep"]
+    for var in ("added_mass", "mu", "mu_deep", "k"):
+        out[var] = _richardson(coarse[var], fine[var], order=order)[0]
     out["k"] = out["k"].where(np.isfinite(fine["k"]))
-    out["mu_error"] = abs(fine["mu"] - out["mu"])
+    out["mu_error"] = _richardson(coarse["mu"], fine["mu"], order=order)[1]
     out.attrs["panels"] = fine.attrs["panels"]
     out.attrs["richardson"] = (f"order {order:g} from panels {coarse.attrs['panels']} and "
                                f"{fine.attrs['panels']}")
@@ -203,7 +223,7 @@ def convergence_study(a, b, c, h_over_d=math.inf, levels=(8, 16, 32), *, limits=
     diffs = np.abs(np.diff(mus, axis=0))
     with np.errstate(invalid="ignore", divide="ignore"):
         order = np.log2(diffs[:-1] / diffs[1:]) if len(levels) > 2 else np.full((0,) + mus.shape[1:], np.nan)
-    extrap = mus[-1] + (mus[-1] - mus[-2]) / 3.0
+    extrap, _ = _richardson(mus[-2], mus[-1])
     return {"levels": levels, "panels": panels, "limits": list(ds.limit.values), "mu": mus,
             "order": order, "extrapolated": extrap, "error": np.abs(mus - extrap[None]),
             "seconds": secs}

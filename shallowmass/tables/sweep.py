@@ -36,7 +36,7 @@ import numpy as np
 
 from .. import LIMITS, __version__
 from ..errors import CacheWarning, InputError, ShallowmassError, check_range  # noqa: F401 (CacheWarning re-exported)
-from ..resolution import RESOLUTION_RANGE, check_resolution
+from ..resolution import RESOLUTION_RANGE, check_resolution, richardson
 from .format import HEAVE_ZERO_REASON, make_dataset
 from .io import atomic_write
 from .ktable import KTable
@@ -170,11 +170,30 @@ def solve_cell(cell: Cell, solver=None) -> dict:
     """Solve one cell and return a JSON-ready dict: per limit 6x6 ``mu``, ``k``,
     ``mu_error``, ``k_error`` (None where undefined), plus panels, reasons, seconds.
 
-    resolution "high" or "table": two solves at N and 2N (panels x4) and Richardson extrapolation
-    of mu and of k itself, X_R = X_2N + (X_2N - X_N)/3 (second-order convergence of the
-    panel method, docs/bem.md); the error estimate is |X_2N - X_R|, the error of the
-    finer solve, a conservative bound for X_R. Other resolutions: one solve; the error
-    comes from the solver's ``mu_error`` (NaN if it gives none).
+    resolution "high" or "table": two solves at N and 2N (panels x4) and the Richardson
+    step of mu and of k itself (shallowmass.resolution.richardson: X_R = X_2N +
+    (X_2N - X_N)/3, error estimate |X_2N - X_R|, the same numbers as
+    ``solve_ellipsoid(resolution=...)``). Other resolutions: one solve; the error comes
+    from the solver's ``mu_error`` (NaN if it gives none).
+
+    Parameters
+    ----------
+    cell : Cell
+    solver : callable, optional
+        ``solver(a, b, c, *, h_over_d, limits, resolution)`` -> Dataset as
+        ``shallowmass.bem.solve_ellipsoid``; None: that function (imported here).
+
+    Returns
+    -------
+    dict
+        JSON-ready: per limit 6x6 lists ``mu`` [-], ``k`` [-], ``mu_error``, ``k_error``
+        (None where undefined), plus ``panels``, ``panels_coarse``, ``reasons``,
+        ``seconds`` [s] and, for the default solver with K = 0, ``squat``.
+
+    Raises
+    ------
+    ShallowmassError
+        Of the solver's type, its message prefixed with the cell.
     """
     try:
         return _solve_cell(cell, solver)
@@ -224,9 +243,7 @@ def _solve_cell(cell, solver):
         if coarse is not None:
             mu_c = np.asarray(coarse["mu"].sel(limit=lim).values, dtype=float)
             k_c = np.asarray(coarse["k"].sel(limit=lim).values, dtype=float)
-            mu_r, k_r = mu + (mu - mu_c) / 3.0, k + (k - k_c) / 3.0
-            mu_err, k_err = np.abs(mu - mu_r), np.abs(k - k_r)
-            mu, k = mu_r, k_r
+            (mu, mu_err), (k, k_err) = richardson(mu_c, mu), richardson(k_c, k)
         else:
             mu_err = (np.asarray(ds["mu_error"].sel(limit=lim).values, dtype=float)
                       if "mu_error" in ds else np.full((6, 6), np.nan))
