@@ -119,7 +119,8 @@ class ShipEnv(_Stepping, gym.Env):
     ``render_mode``, binds the buffers (``_bind``) and writes four hooks, each calling
     its task's functions (:mod:`envs.tasks`): ``_task_reset(options)`` (draw the episode,
     write the start state), ``_task_step(x_before, x, a)`` (returns obs, reward,
-    terminated, info of a step), ``_obs()`` and ``_info()`` (of the current state).
+    terminated, info of a step), ``_obs()`` and ``_info()`` (of the current state), and
+    ``_draw(renderer)`` for ``render()`` (:meth:`envs.render.Renderer.draw`).
     """
 
     _renderer = None
@@ -217,17 +218,25 @@ class ShipEnv(_Stepping, gym.Env):
         out["time"] = self.time
         return out
 
-    def _get_renderer(self, **kwargs):
-        """The renderer for self.render_mode (made on first use), or None with Gymnasium's
-        warning when the environment was made without a render_mode."""
+    _FRAME_PX = (480, 480)  # frame size [px] (width, height)
+
+    def render(self):
+        """The frame of ``render_mode`` (north up, east right; matplotlib on first use).
+
+        Returns
+        -------
+        numpy.ndarray or None
+            "rgb_array": an (H, W, 3) uint8 image [RGB 0–255]; "human": None (drawn into a window);
+            no render_mode: None with Gymnasium's warning.
+        """
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
             return None
         if self._renderer is None:
             from .render import Renderer
 
-            self._renderer = Renderer(self.render_mode, **kwargs)
-        return self._renderer
+            self._renderer = Renderer(self.render_mode, size_px=self._FRAME_PX)
+        return self._draw(self._renderer)
 
     def close(self):
         """Close the renderer's window, if one was made."""
@@ -371,4 +380,10 @@ class BatchedShipEnv(_Stepping, VectorEnv):
         return out
 
     def close_extras(self, **kwargs):
-        """Nothing to close (no renderer, no subprocesses)."""
+        """Nothing to close (no renderer, no subprocesses).
+
+        Parameters
+        ----------
+        **kwargs
+            Ignored (Gymnasium's signature).
+        """

@@ -223,12 +223,9 @@ class ChannelTransitEnv(ShipEnv):
         return self._model_info(channel_task.info(g, self._used.tolist(), self._event, self.core.h_valid))
 
     # -- rendering ----------------------------------------------------------
-    def render(self):
-        """The frame of ``render_mode``: an (H, W, 3) uint8 array ("rgb_array"), or None
-        ("human" draws into a window; without a render_mode Gymnasium's warning)."""
-        renderer = self._get_renderer(size_px=(360, 640))
-        if renderer is None:
-            return None
+    _FRAME_PX = (360, 640)  # the channel is long: a tall frame
+
+    def _draw(self, renderer):
         c, b = self.core, self.bathymetry
 
         def grid():

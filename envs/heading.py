@@ -197,12 +197,7 @@ class HeadingControlEnv(ShipEnv):
         return self._model_info(heading_task.info(x, self.target, self.d_over_h, self.factors))
 
     # -- rendering ----------------------------------------------------------
-    def render(self):
-        """The frame of ``render_mode``: an (H, W, 3) uint8 array ("rgb_array"), or None
-        ("human" draws into a window; without a render_mode Gymnasium's warning)."""
-        renderer = self._get_renderer()
-        if renderer is None:
-            return None
+    def _draw(self, renderer):
         c = self.core
         x0, y0, psi = (float(self._x[i]) for i in (X0, Y0, PSI))
         half = 4.0 * c.L

@@ -20,8 +20,9 @@ ACTION_LIMIT = 1.000001
 
 
 class StepBeforeReset(ResetNeeded, InputError):
-    """``step()`` before the first ``reset()`` (or after the episode ended, where an
-    environment requires it): the same refusal in every environment of the package.
+    """``step()`` before the first ``reset()``, or after the episode terminated.
+
+    The same refusal in every environment of the package.
 
     Both Gymnasium's :class:`gymnasium.error.ResetNeeded` and this package's
     :class:`~shallowmass.errors.InputError`.
@@ -84,6 +85,17 @@ def read_actions(action, shape, name="action", *, as_list=False):
 def check_render_mode(render_mode, metadata):
     """``render_mode`` if it is None or one of ``metadata["render_modes"]``.
 
+    Parameters
+    ----------
+    render_mode : str or None
+    metadata : dict
+        The environment's metadata.
+
+    Returns
+    -------
+    str or None
+        ``render_mode``.
+
     Raises
     ------
     InputError
@@ -103,6 +115,10 @@ def check_options(options, allowed):
         As passed to ``reset(options=...)``.
     allowed : sequence of str
         The option names the environment knows.
+
+    Returns
+    -------
+    dict
 
     Raises
     ------
@@ -128,11 +144,16 @@ def check_range_pair(name, rng, lo, hi=None, unit="-"):
     name : str
         The parameter's name in error messages.
     rng : pair of float
-        The range given.
+        The range given [``unit``].
     lo, hi : float
-        Bounds of the valid range (``hi`` None: unbounded above).
+        Bounds of the valid range [``unit``] (``hi`` None: unbounded above).
     unit : str
         Unit shown in the message ("-" for ratios, "rad" for angles).
+
+    Returns
+    -------
+    (float, float)
+        The range [``unit``].
 
     Raises
     ------

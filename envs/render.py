@@ -28,10 +28,18 @@ def _hull_outline(x0, y0, psi, L, B):
 
 
 class Renderer:
-    """Draws frames for one environment; ``mode`` is "rgb_array" or "human".
+    """Draws the frames of one environment.
 
     ``human`` opens a pyplot window when an interactive backend is available and
     otherwise draws off-screen (there is no window to show on a headless machine).
+
+    Parameters
+    ----------
+    mode : {"rgb_array", "human"}
+    size_px : (int, int)
+        Frame width and height [px].
+    dpi : int
+        Dots per inch of the figure.
     """
 
     def __init__(self, mode, *, size_px=(480, 480), dpi=80):
@@ -62,14 +70,28 @@ class Renderer:
         return self._fig, self._ax
 
     def draw(self, *, depth_grid, background_key, track, ship, title, marks=()):
-        """Draw one frame; returns an (H, W, 3) uint8 array for "rgb_array", else None.
+        """Draw one frame.
 
-        depth_grid : callable () -> (north [m] 1-D, east [m] 1-D, h/d 2-D (north, east),
-            extra lines [(north, east), ...]) evaluated only when ``background_key`` changes.
-        track : (north [m], east [m]) arrays of past positions.
-        ship : (x0 [m], y0 [m], psi [rad], L [m], B [m]).
-        title : text above the axes.
-        marks : [(north [m], east [m], matplotlib format)] extra markers (targets).
+        Parameters
+        ----------
+        depth_grid : callable
+            () -> (north [m] 1-D, east [m] 1-D, h/d [-] 2-D (north, east), extra lines
+            [(north, east), ...]), evaluated only when ``background_key`` changes.
+        background_key : hashable
+            Identifies the background (depth field); a new key redraws it.
+        track : (numpy.ndarray, numpy.ndarray)
+            North [m], east [m] of past positions.
+        ship : tuple of float
+            (x0 [m], y0 [m], psi [rad], L [m], B [m]).
+        title : str
+            Text above the axes.
+        marks : sequence
+            [(north [m], east [m], matplotlib format)] extra markers (targets).
+
+        Returns
+        -------
+        numpy.ndarray or None
+            An (H, W, 3) uint8 image [RGB 0–255] for "rgb_array", else None.
         """
         fig, ax = self._figure()
         if background_key != self._background_key:
@@ -109,6 +131,7 @@ class Renderer:
         return None
 
     def close(self):
+        """Close the window ("human") and forget the figure."""
         if self._fig is not None and self.mode == "human" and _has_display():
             import matplotlib.pyplot as plt
 

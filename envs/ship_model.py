@@ -24,8 +24,7 @@ from maneuver import depth as _depth
 from maneuver.state import NPROP, NU, NX, P_D_OVER_H
 from shallowmass.errors import InputError, check_range
 
-__all__ = ["ShipCore", "get_core", "Evaluator", "default_substeps", "cse_function",
-           "d_over_h_of", "h_over_d_of"]
+__all__ = ["ShipCore", "get_core", "Evaluator", "default_substeps", "d_over_h_of", "h_over_d_of"]
 
 
 # -- the depth coordinate ----------------------------------------------------------
@@ -35,7 +34,17 @@ __all__ = ["ShipCore", "get_core", "Evaluator", "default_substeps", "cse_functio
 def d_over_h_of(h_over_d, name="h_over_d"):
     """Draft / water depth d/h [-] (0.0 in deep water) of a checked h/d [-] (inf: deep).
 
-    :func:`maneuver.depth.d_over_h`.
+    Parameters
+    ----------
+    h_over_d : float
+        Water depth / draft [-], > 1; ``inf`` for deep water.
+    name : str
+        The parameter's name in the error message.
+
+    Returns
+    -------
+    float
+        d/h [-] (:func:`maneuver.depth.d_over_h`).
 
     Raises
     ------
@@ -56,8 +65,8 @@ def h_over_d_of(d_over_h):
     Returns
     -------
     float or numpy.ndarray
-        1/d_over_h, ``inf`` where d_over_h is 0 (:func:`maneuver.depth.h_over_d_of`
-        for one value, elementwise for an array).
+        h/d = 1/d_over_h [-], ``inf`` where d_over_h is 0
+        (:func:`maneuver.depth.h_over_d_of` for one value, elementwise for an array).
     """
     if isinstance(d_over_h, np.ndarray) and d_over_h.ndim:
         with np.errstate(divide="ignore"):
@@ -71,8 +80,15 @@ class Evaluator:
     ``args[i]`` / ``res[j]`` are float64 numpy arrays bound to the Function's inputs and
     outputs (a CasADi (rows, cols) matrix is column-major, i.e. a C-order numpy
     array of shape (cols, rows); vectors are 1-D). Write the inputs in place
-    (``args[i][:] = ...``), call, read ``res``. ``batched=True`` (mapped Functions):
-    every array is 2-D (columns, rows), even for one column.
+    (``args[i][:] = ...``), call, read ``res``. The call costs about a microsecond
+    instead of ~50 µs for ``Function.__call__``.
+
+    Parameters
+    ----------
+    fn : casadi.Function
+        The Function (virtual machine or compiled).
+    batched : bool
+        For mapped Functions: every array 2-D (columns, rows), even for one column.
     """
 
     def __init__(self, fn, *, batched=False):
@@ -86,6 +102,7 @@ class Evaluator:
             self._buf.set_res(j, memoryview(r.reshape(-1)))
 
     def __call__(self):
+        """Evaluate: ``res`` from the current ``args``."""
         self._eval()
 
     def __reduce__(self):
@@ -100,6 +117,21 @@ def _alloc(shape, batched):
 
 def default_substeps(ship, dt):
     """RK4 substeps for an environment step dt [s]: dt/substeps ≤ 2.2 T_min.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        Its rudder and propeller time constants [s].
+    dt : float
+        Environment step [s], > 0.
+
+    Returns
+    -------
+    int
+        Number of substeps, ≥ 1.
+
+    Notes
+    -----
 
     T_min is the shorter actuator time constant of ``ship`` [s]. An RK4 step of 2.2 T
     multiplies that servo mode by R(−2.2) = 0.42 per step (stable and without sign
@@ -117,14 +149,51 @@ def default_substeps(ship, dt):
 class ShipCore:
     """The maneuver model of one ship with its environment-step Functions.
 
-    Attributes: ``ship`` (maneuver.params.Ship), ``model`` (MMGModel), ``dt`` [s],
-    ``substeps``, ``step`` (casadi Function env_step(x, u, p) -> x_next over dt, CasADi
-    virtual machine), scales ``L`` [m], ``B`` [m], ``d`` [m], ``U0`` [m/s], ``n0`` [1/s]
-    (propeller revolutions of the approach state), ``delta_max`` [rad], ``h_min``
-    (smallest h/d the model's table accepts [-]), ``h_valid`` (smallest h/d inside the
-    validity range of the model's table and correction set [-]; between h_min and h_valid
-    the correction set's formulas are continued, labelled ``depth_extrapolated``),
-    ``description`` (maneuver.model.MMGModel.describe()).
+    Made (and cached) by :func:`get_core`; pickles as that call.
+
+    Parameters
+    ----------
+    ship_name : str
+        Shipped ship name of :func:`maneuver.params.load_ship`.
+    dt_nd : float
+        Environment step dt U0/L [-].
+    substeps : int or None
+        RK4 substeps per step (None: :func:`default_substeps`).
+    model : str
+        As :class:`maneuver.model.MMGModel` ("complete", "added-mass-only", ...).
+    hull_correction : str or None
+        Correction set of :mod:`maneuver.shallow` (None: the default).
+
+    Attributes
+    ----------
+    ship : maneuver.params.Ship
+    model : maneuver.model.MMGModel
+        Built with ``extrapolate=True`` (see ``h_valid``).
+    description : dict
+        :meth:`maneuver.model.MMGModel.describe`.
+    dt : float
+        Environment step [s].
+    substeps : int
+    step : casadi.Function
+        ``env_step(x, u, p) -> x_next`` over dt (CasADi virtual machine).
+    L, B, d, U0 : float
+        Length [m], beam [m], draft [m], approach speed [m/s].
+    n0 : float
+        Propeller revolutions of the approach state [1/s].
+    delta_max : float
+        Rudder limit [rad].
+    x_init : numpy.ndarray
+        The approach state [SI, rad].
+    np : int
+        Length of the parameter vector p (1: p = [d/h]).
+    h_min : float
+        Smallest h/d [-] the model's k table answers at all (its end plus the C_b shift).
+    h_valid : float
+        Smallest h/d [-] inside the validity range of the table and the correction set;
+        between h_min and h_valid the set's formulas are continued (the environments
+        label such steps ``depth_extrapolated``).
+    key : tuple
+        The arguments of :func:`get_core` that made it.
     """
 
     def __init__(self, ship_name, dt_nd, substeps, model="complete", hull_correction=None):
@@ -158,28 +227,40 @@ class ShipCore:
         x = ca.SX.sym("x", NX)
         u = ca.SX.sym("u", NU)
         p = ca.SX.sym("p", self.np)
-        self.step = cse_function("env_step", [x, u, p], [self.advance(x, u, p)],
+        self.step = _cse_function("env_step", [x, u, p], [self.advance(x, u, p)],
                                  ["x", "u", "p"], ["x_next"])
 
     def advance(self, x, u, p):
-        """Symbolic state after one environment step dt (``substeps`` RK4 steps of the model)."""
+        """Symbolic state after one environment step dt (``substeps`` RK4 steps of the model).
+
+        Parameters
+        ----------
+        x : casadi.SX
+            State (8 × 1) [SI, rad].
+        u : casadi.SX
+            Commands δ_cmd [rad], n_cmd [1/s] (2 × 1).
+        p : casadi.SX
+            Model parameters p = [d/h] [-], held over the step.
+
+        Returns
+        -------
+        casadi.SX
+            The state after dt [SI, rad].
+        """
         h = self.dt / self.substeps
         for _ in range(self.substeps):
             x = self.model.step(x, u, p, h)
         return x
 
     def factor_function(self):
-        """casadi Function d/h -> [k11, k22, k66], the factors the model uses."""
+        """The factors the model uses.
+
+        Returns
+        -------
+        casadi.Function
+            d/h [-] -> [k11, k22, k66] [-] (:attr:`maneuver.model.MMGModel.factor_function`).
+        """
         return self.model.factor_function
-
-    def parameters(self, h_over_d):
-        """Model parameter vector p for water depth h/d (inf: deep) as float64."""
-        return np.asarray(self.model.parameters(h_over_d), float).reshape(-1)
-
-    def factors(self, h_over_d):
-        """(k11, k22, k66) [-] used by the model at h/d [-] (inf: deep), as floats."""
-        f = self.model.factors(h_over_d)
-        return float(f["k11"]), float(f["k22"]), float(f["k66"])
 
     def set_depth(self, p, d_over_h, rows=Ellipsis):
         """Write the depth d/h [-] (0 = deep) into parameter vector(s) ``p`` in place.
@@ -190,7 +271,7 @@ class ShipCore:
         Parameters
         ----------
         p : numpy.ndarray, shape (np,) or (m, np)
-            Parameter vector(s), the step Function's input buffer.
+            Parameter vector(s) [-], the step Function's input buffer.
         d_over_h : float or numpy.ndarray
             Draft / water depth [-], one per row written.
         rows : index, optional
@@ -204,17 +285,37 @@ class ShipCore:
         Parameters
         ----------
         d_over_h : float or array_like, shape (m,)
+            Draft / water depth [-].
 
         Returns
         -------
         numpy.ndarray, shape (m, 3)
-            One row (k11, k22, k66) per depth (the model's own CasADi factor Function).
+            One row (k11, k22, k66) [-] per depth (the model's own CasADi factor Function).
         """
         d = np.asarray(d_over_h, float).reshape(1, -1)
         return np.asarray(self.model.factor_function(d)).reshape(3, -1).T
 
     def backend_function(self, fn, backend):
-        """``fn`` for a backend: "vm" (as is), "compiled" (C, raises CompileError), "auto"."""
+        """``fn`` evaluated by a backend (compiled Functions cached per core).
+
+        Parameters
+        ----------
+        fn : casadi.Function
+        backend : {"vm", "compiled", "auto"}
+            "vm": ``fn`` as is; "compiled": C through the system compiler; "auto":
+            compiled when possible, else the virtual machine with a warning.
+
+        Returns
+        -------
+        casadi.Function
+
+        Raises
+        ------
+        InputError
+            An unknown backend.
+        envs._compile.CompileError
+            backend="compiled" and no working C compiler.
+        """
         if backend == "vm":
             return fn
         if backend not in ("compiled", "auto"):
@@ -237,7 +338,7 @@ class ShipCore:
         return (get_core, self.key)
 
 
-def cse_function(name, inputs, outputs, in_names, out_names):
+def _cse_function(name, inputs, outputs, in_names, out_names):
     """SX Function with common-subexpression elimination.
 
     The substeps call the model's dynamics with the same p, so the table lookup of the
@@ -251,10 +352,28 @@ def cse_function(name, inputs, outputs, in_names, out_names):
 
 @functools.lru_cache(maxsize=16)
 def get_core(ship_name="kvlcc2", dt_nd=0.25, substeps=None, model="complete", hull_correction=None):
-    """Cached :class:`ShipCore` for a shipped ship name, step dt_nd = dt U0/L [-].
+    """The cached :class:`ShipCore` of a shipped ship (16 kept per process).
 
-    model, hull_correction: as :class:`maneuver.model.MMGModel` (default: the complete
-    shallow-water model with the default correction set).
+    Parameters
+    ----------
+    ship_name : str
+        Shipped ship name of :func:`maneuver.params.load_ship`.
+    dt_nd : float
+        Environment step dt U0/L [-], in (0, 5].
+    substeps : int or None
+        RK4 substeps per step, in [1, 10000] (None: :func:`default_substeps`).
+    model, hull_correction : str, str or None
+        As :class:`maneuver.model.MMGModel` (default: the complete shallow-water model
+        with the default correction set).
+
+    Returns
+    -------
+    ShipCore
+
+    Raises
+    ------
+    InputError
+        ``dt_nd`` or ``substeps`` outside its range, or an unknown ship, model or set.
     """
     check_range("dt_nd", dt_nd, 0.0, 5.0, lo_open=True)
     if substeps is not None:

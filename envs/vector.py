@@ -50,15 +50,16 @@ class HeadingControlVectorEnv(BatchedShipEnv):
     ----------
     num_envs : int
         Number of sub-environments, in [1, 1e6].
-    ship, h_over_d_range, deep_fraction, target_change_range, propeller_control, dt_nd,
-    action_cost, model, hull_correction
-        As :class:`envs.heading.HeadingControlEnv`.
+    ship, h_over_d_range, deep_fraction, target_change_range, propeller_control, dt_nd, action_cost
+        As :class:`envs.heading.HeadingControlEnv` (ratios [-], angles [rad]).
     max_episode_steps : int
         Time limit applied inside (default 120, the registered limit), ≥ 1.
     backend : {"auto", "vm", "compiled"}
         Default "auto": compiled C when a compiler exists.
     render_mode : None
         The batched environment does not render.
+    model, hull_correction
+        As :class:`envs.heading.HeadingControlEnv`.
 
     Raises
     ------
@@ -126,15 +127,16 @@ class ChannelTransitVectorEnv(BatchedShipEnv):
     ----------
     num_envs : int
         Number of sub-environments, in [1, 1e6].
-    ship, propeller_control, ukc_min, min_h_over_d, max_h_over_d, length_in_ship_lengths,
-    dt_nd, action_cost, model, hull_correction
-        As :class:`envs.channel.ChannelTransitEnv`.
+    ship, propeller_control, ukc_min, min_h_over_d, max_h_over_d, length_in_ship_lengths, dt_nd, action_cost
+        As :class:`envs.channel.ChannelTransitEnv` (ratios [-]).
     max_episode_steps : int
         Time limit applied inside (default 300, the registered limit), ≥ 1.
     backend : {"auto", "vm", "compiled"}
         Default "auto": compiled C when a compiler exists.
     render_mode : None
         The batched environment does not render (:meth:`bathymetry` gives a channel).
+    model, hull_correction
+        As :class:`envs.channel.ChannelTransitEnv`.
 
     Raises
     ------
@@ -182,7 +184,17 @@ class ChannelTransitVectorEnv(BatchedShipEnv):
         self._reset_common(mask)
 
     def bathymetry(self, i):
-        """The :class:`envs.bathymetry.ChannelBathymetry` of sub-environment ``i``."""
+        """The channel of sub-environment ``i``.
+
+        Parameters
+        ----------
+        i : int
+            Sub-environment index, in [0, num_envs).
+
+        Returns
+        -------
+        envs.bathymetry.ChannelBathymetry
+        """
         return ChannelBathymetry.from_vector(self._P[int(i)], channel_task.STRUCTURE)
 
     def _task_step(self, x_before, x, a):

@@ -110,7 +110,7 @@ def test_step_matches_the_model_integrated_finely():
     env = HeadingControlEnv()
     env.reset(seed=0, options={"h_over_d": 1.3, "target_heading": 1.0})
     x = env.state
-    p = core.parameters(1.3)
+    p = core.model.parameters(1.3)
     for k in range(40):
         a = 1.0 if k < 20 else -0.6
         env.step(np.array([a], np.float32))

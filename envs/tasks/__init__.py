@@ -31,7 +31,18 @@ TWO_PI = 2.0 * math.pi
 
 
 def wrap(angle):
-    """Angle wrapped to [−π, π) [rad], elementwise (float or numpy array)."""
+    """Angle wrapped to [−π, π), elementwise.
+
+    Parameters
+    ----------
+    angle : float or numpy.ndarray
+        Angle(s) [rad].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The same angle(s) in [−π, π) [rad].
+    """
     return (angle + math.pi) % TWO_PI - math.pi
 
 
@@ -41,9 +52,9 @@ def observation_array(components, low, high, *, clip=True):
     Parameters
     ----------
     components : tuple of float or of numpy.ndarray (n,)
-        One ship's values, or n ships' columns.
+        One ship's values, or n ships' columns [-].
     low, high : numpy.ndarray, float32, shape (k,)
-        The observation bounds.
+        The observation bounds [-].
     clip : bool
         Limit to [low, high] and cast to float32 (the environments' guard); False: the
         raw float64 values.
@@ -51,7 +62,7 @@ def observation_array(components, low, high, *, clip=True):
     Returns
     -------
     numpy.ndarray
-        Shape (k,) for one ship, (n, k) for a batch.
+        Shape (k,) for one ship, (n, k) for a batch [-].
     """
     if not clip:
         return np.array(components, float).T
@@ -63,7 +74,18 @@ def observation_array(components, low, high, *, clip=True):
 
 
 def action_change_cost(a, a_prev):
-    """|a − a_prev|² summed over the action components [-] (components: ``a[k]``)."""
+    """|a − a_prev|², summed over the action components.
+
+    Parameters
+    ----------
+    a, a_prev : sequence of float, or numpy.ndarray (k, n)
+        This step's and the previous step's action components [-].
+
+    Returns
+    -------
+    float or numpy.ndarray (n,)
+        The squared change [-].
+    """
     cost = 0.0
     for ai, pi in zip(a, a_prev):
         cost = cost + (ai - pi) * (ai - pi)

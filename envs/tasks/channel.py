@@ -87,8 +87,20 @@ class ChannelTask:
         set_(self, "action_cost", check_range("action_cost", self.action_cost, 0.0, None))
 
     def checked_against(self, h_min):
-        """Self, after checking that 1 + ukc_min ≥ ``h_min`` (the k table's end, h/d [-]),
-        so that the model is never asked for a depth its table has no value for.
+        """Self, after checking that the grounding threshold lies within the k table.
+
+        1 + ukc_min ≥ ``h_min``, so that the model is never asked for a depth its table
+        has no value for.
+
+        Parameters
+        ----------
+        h_min : float
+            The k table's end, h/d [-].
+
+        Returns
+        -------
+        ChannelTask
+            ``self``.
 
         Raises
         ------
@@ -147,12 +159,21 @@ def geometry(core, x, P):
 
 
 def build_channel_functions(core):
-    """(geo, step) CasADi Functions of the channel task for ``core``.
+    """The CasADi Functions of the channel task for ``core``.
 
-    ``geo(x, P) -> (g, used)``; ``step(x, u, P) -> (x_next, g_next, used)`` where
-    ``used`` = [h/d, k11, k22, k66] [-] at the ship's position before the step: the
-    depth under midship whose d/h is the model's depth parameter for the whole step
-    (all substeps), and the factors the model used.
+    Parameters
+    ----------
+    core : envs.ship_model.ShipCore
+
+    Returns
+    -------
+    geo : casadi.Function
+        ``geo(x, P) -> (g, used)``.
+    step : casadi.Function
+        ``step(x, u, P) -> (x_next, g_next, used)``, where ``used`` = [h/d, k11, k22,
+        k66] [-] at the ship's position before the step: the depth under midship whose
+        d/h is the model's depth parameter for the whole step (all substeps), and the
+        factors the model used.
 
     Raises
     ------
@@ -181,7 +202,17 @@ _FUNCTIONS = {}
 
 
 def channel_functions(core):
-    """:func:`build_channel_functions` of ``core``, cached per process (by ``core.key``)."""
+    """:func:`build_channel_functions` of ``core``, cached per process (by ``core.key``).
+
+    Parameters
+    ----------
+    core : envs.ship_model.ShipCore
+
+    Returns
+    -------
+    (casadi.Function, casadi.Function)
+        ``geo``, ``step``.
+    """
     if core.key not in _FUNCTIONS:
         _FUNCTIONS[core.key] = build_channel_functions(core)
     return _FUNCTIONS[core.key]
@@ -238,7 +269,7 @@ def observation(core, x, g, P):
     x : sequence of 8 floats, or numpy.ndarray (8, n)
         Model state components [SI, rad] (:mod:`envs.tasks`).
     g : sequence of NG floats, or numpy.ndarray (NG, n)
-        Geometry components of those states (``G_*``).
+        Geometry components of those states (``G_*``) [-, m, rad].
     P : sequence, or numpy.ndarray (vector_size(STRUCTURE), n)
         Channel layout components (P[0] length, P[1] width [m]).
 
@@ -283,8 +314,10 @@ def events(x, g, P, task):
 
 
 def reward(core, x0_before, x, g, P, a, a_prev, event, task):
-    """Δx0/(U0 dt) − 0.3 (e/(W/2))² − c |a − a_prev|², +10 on arrival, −20 on grounding
-    or leaving the channel [-].
+    """The reward of a step [-].
+
+    Δx0/(U0 dt) − 0.3 (e/(W/2))² − c |a − a_prev|², +10 on arrival, −20 on grounding
+    or leaving the channel.
 
     Parameters
     ----------
@@ -304,7 +337,8 @@ def reward(core, x0_before, x, g, P, a, a_prev, event, task):
     Returns
     -------
     float or numpy.ndarray (n,)
-        1 per step at full speed straight up the centreline with a steady action.
+        The reward [-]: 1 per step at full speed straight up the centreline with a
+        steady action.
     """
     en = g[G_E] / (0.5 * P[1])
     progress = (x[X0] - x0_before) * (1.0 / (core.U0 * core.dt))
@@ -317,7 +351,7 @@ def info(g, used, event, h_valid):
     Parameters
     ----------
     g : sequence of NG floats, or numpy.ndarray (NG, n)
-        Geometry components after the step.
+        Geometry components after the step [-, m, rad].
     used : sequence of 4 floats, or numpy.ndarray (4, n)
         [h/d, k11, k22, k66] [-] used by the step.
     event : int or numpy.ndarray of int (n,)

@@ -67,7 +67,17 @@ class HeadingTask:
         set_(self, "action_cost", check_range("action_cost", self.action_cost, 0.0, None))
 
     def checked_against(self, h_valid):
-        """Self, after checking that the shallowest depth is ≥ ``h_valid`` (h/d [-]).
+        """Self, after checking that the shallowest depth is within the model's range.
+
+        Parameters
+        ----------
+        h_valid : float
+            Smallest h/d [-] the model answers without extrapolation.
+
+        Returns
+        -------
+        HeadingTask
+            ``self``.
 
         Raises
         ------
@@ -114,7 +124,20 @@ def draw_episodes(rng, m, task):
 
 
 def heading_error(x, target):
-    """e = wrap(ψ_target − ψ) [rad] of state components x and target headings [rad]."""
+    """The heading error e = wrap(ψ_target − ψ).
+
+    Parameters
+    ----------
+    x : sequence of 8 floats, or numpy.ndarray (8, n)
+        State components [SI, rad].
+    target : float or numpy.ndarray (n,)
+        Target headings [rad].
+
+    Returns
+    -------
+    float or numpy.ndarray (n,)
+        e [rad], in [−π, π).
+    """
     return wrap(target - x[PSI])
 
 
@@ -164,7 +187,18 @@ def reward(x, target, a, a_prev, task):
 
 
 def terminated(x):
-    """No termination (a continuing task): False (or n False) for state components x."""
+    """No termination (a continuing task).
+
+    Parameters
+    ----------
+    x : sequence of 8 floats, or numpy.ndarray (8, n)
+        State components [SI, rad].
+
+    Returns
+    -------
+    bool or numpy.ndarray of bool (n,)
+        False.
+    """
     psi = x[PSI]
     return False if isinstance(psi, float) else np.zeros(np.shape(psi), bool)
 
@@ -175,7 +209,7 @@ def info(x, target, d_over_h, factors):
     Parameters
     ----------
     x : sequence of 8 floats, or numpy.ndarray (8, n)
-        State components.
+        State components [SI, rad].
     target, d_over_h : float or numpy.ndarray (n,)
         Target headings [rad]; draft / water depth [-].
     factors : sequence of 3 floats, or numpy.ndarray (3, n)
