@@ -27,9 +27,25 @@ __all__ = ["PIDHeading", "LOSChannel", "evaluate", "random_policy", "run_episode
 class PIDHeading:
     """PID heading autopilot: a = Kp e + Ki ∫e dt' − Kd r', e = (ψ_target − ψ) [rad].
 
-    kp [1/rad], ki [1/(rad · unit time)], kd [per unit of r L/U₀] ≥ 0; dt_nd the step in
-    units of L/U₀ (integral time base). Observation layout of HeadingControl-v0:
-    obs[0] = e/π, obs[1] = r L/U₀.
+    Observation layout of HeadingControl-v0: obs[0] = e/π, obs[1] = r L/U₀.
+
+    Parameters
+    ----------
+    kp : float
+        Proportional gain [1/rad], ≥ 0.
+    ki : float
+        Integral gain [1/(rad · L/U₀)], ≥ 0.
+    kd : float
+        Derivative gain on r' = r L/U₀ [-], ≥ 0.
+    dt_nd : float
+        Step in units of L/U₀ [-] (the integral's time base), > 0.
+    i_limit : float
+        Anti-windup limit of the integral [rad · L/U₀], ≥ 0.
+
+    Raises
+    ------
+    InputError
+        A gain or limit outside its range.
     """
 
     def __init__(self, *, kp=4.0, ki=0.05, kd=3.0, dt_nd=0.25, i_limit=0.3):
@@ -45,7 +61,20 @@ class PIDHeading:
         self._integral = None
 
     def control(self, err, r_nd):
-        """Action in [−1, 1] from heading error err [rad] and yaw rate r' = r L/U₀ [-]."""
+        """The rudder action of the PID law.
+
+        Parameters
+        ----------
+        err : float or array_like
+            Heading error [rad].
+        r_nd : float or array_like
+            Yaw rate r' = r L/U₀ [-].
+
+        Returns
+        -------
+        numpy.ndarray
+            Action in [−1, 1] [-].
+        """
         err = np.asarray(err, float)
         if self._integral is None or np.shape(self._integral) != err.shape:
             self._integral = np.zeros_like(err)
@@ -66,9 +95,21 @@ class PIDHeading:
 class LOSChannel(PIDHeading):
     """Line-of-sight guidance: ψ_d = θ_ahead + atan(−e / Δ), then the PID law.
 
-    lookahead : Δ in channel half-widths (Δ/(W/2)) [-], > 0. Observation layout of
-    ChannelTransit-v0: obs[0] = e/(W/2), obs[1] = (θ − ψ)/π (path angle here minus
-    heading), obs[2] = r L/U₀, obs[10] = (θ(x + L) − ψ)/π (path one ship length ahead).
+    Observation layout of ChannelTransit-v0: obs[0] = e/(W/2), obs[1] = (θ − ψ)/π (path
+    angle here minus heading), obs[2] = r L/U₀, obs[10] = (θ(x + L) − ψ)/π (path one
+    ship length ahead).
+
+    Parameters
+    ----------
+    lookahead : float
+        Δ in channel half-widths (Δ/(W/2)) [-], > 0.
+    kp, ki, kd, dt_nd, i_limit : float
+        As :class:`PIDHeading` ([1/rad], [1/(rad · L/U₀)], [-], [-], [rad · L/U₀]).
+
+    Raises
+    ------
+    InputError
+        A gain or limit outside its range.
     """
 
     def __init__(self, *, lookahead=3.0, kp=4.0, ki=0.05, kd=2.0, dt_nd=0.25, i_limit=0.3):
@@ -91,15 +132,36 @@ def _action(a, obs):
 
 
 def random_policy(env):
-    """A uniformly random policy for ``env`` (seeded through ``env.action_space``)."""
+    """A uniformly random policy for ``env`` (seeded through ``env.action_space``).
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+
+    Returns
+    -------
+    callable
+        obs -> a sample of ``env.action_space``.
+    """
     return lambda obs: env.action_space.sample()
 
 
 def evaluate(env, policy, seeds):
-    """Undiscounted returns of ``policy`` on ``env`` for each reset seed in ``seeds``.
+    """Undiscounted returns of ``policy`` on ``env``, one episode per reset seed.
 
-    ``policy`` is a callable obs -> action with an optional ``reset()``.
-    Returns a numpy array of returns (one per seed).
+    Parameters
+    ----------
+    env : gymnasium.Env
+        A registered environment (with its TimeLimit wrapper).
+    policy : callable
+        obs -> action, with an optional ``reset()`` called at every episode start.
+    seeds : iterable of int
+        Reset seeds (also seeding ``env.action_space``).
+
+    Returns
+    -------
+    numpy.ndarray
+        The returns [-], one per seed.
     """
     out = []
     for seed in seeds:
@@ -117,11 +179,21 @@ def evaluate(env, policy, seeds):
 
 
 def baseline_table(n_seeds=50, first_seed=10_000):
-    """Mean and standard deviation of the returns of the baselines, a random and a
-    zero-rudder policy on both environments over ``n_seeds`` reset seeds.
+    """Return statistics of the baselines, a random and a zero-rudder policy.
 
-    Returns {env_id: {policy: (mean, std, min, max)}}. Seeds start at ``first_seed``
-    (away from the seeds the tests use).
+    Both environments, ``n_seeds`` reset seeds each (docs/envs.md, "Baselines").
+
+    Parameters
+    ----------
+    n_seeds : int
+        Number of episodes per policy and environment.
+    first_seed : int
+        The first reset seed (away from the seeds the tests use).
+
+    Returns
+    -------
+    dict
+        {env_id: {policy: (mean, std, min, max)}} of the returns [-].
     """
     import gymnasium as gym
 
@@ -169,9 +241,31 @@ Output (one JSON object with --json, else one line per number):
 
 
 def run_episodes(env_id, controller, episodes, seed, nmpc_params=None):
-    """Run ``controller`` ("nmpc" | "los" | "pid" | "random") on ``env_id`` (one of
-    :data:`ENV_IDS`, with or without the "ShallowWater/" prefix) for ``episodes`` reset
-    seeds seed, seed+1, ...; returns the metrics dict described by ``--help``."""
+    """Run a controller on an environment for a number of seeded episodes.
+
+    Parameters
+    ----------
+    env_id : str
+        One of :data:`ENV_IDS`, with or without the "ShallowWater/" prefix.
+    controller : {"nmpc", "los", "pid", "random"}
+        Must support ``env_id`` (LOS the channel, PID the heading task).
+    episodes : int
+        Number of episodes, ≥ 1 (reset seeds seed, seed+1, ...).
+    seed : int
+        The first reset seed, ≥ 0.
+    nmpc_params : envs.nmpc.NMPCParams or None
+        The NMPC's settings (None: defaults).
+
+    Returns
+    -------
+    dict
+        The metrics described by ``python3 -m envs.baselines --help``.
+
+    Raises
+    ------
+    InputError
+        An unknown environment or controller, an unsupported pair, or a bad count.
+    """
     import gymnasium as gym
 
     import envs  # noqa: F401
@@ -291,7 +385,18 @@ class _Parser:
 
 
 def main(argv=None):
-    """Command line entry (python3 -m envs.baselines --help); returns the exit status."""
+    """Command line entry (``python3 -m envs.baselines --help``).
+
+    Parameters
+    ----------
+    argv : list of str or None
+        Arguments (None: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0, or 2 after one readable line on bad input.
+    """
     import dataclasses
     import json
     import sys

@@ -132,26 +132,89 @@ class ChannelBathymetry:
 
     # -- numpy evaluation -------------------------------------------------
     def depth_at(self, x, y):
-        """Water depth h(x, y) [m] at earth-fixed points x0 = ``x``, y0 = ``y`` [m] (broadcast)."""
+        """Water depth h(x, y) at earth-fixed points (broadcast).
+
+        Parameters
+        ----------
+        x, y : float or array_like
+            North x0 and east y0 [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            h [m] (negative: dry land).
+        """
         return _depth_terms(self, np.asarray(x, float), np.asarray(y, float), _NumpyOps)[0]
 
     def centreline(self, x):
-        """Centreline east coordinate y_c [m] and path angle θ [rad] at north coordinate x [m]."""
+        """The centreline at north coordinates x.
+
+        Parameters
+        ----------
+        x : float or array_like
+            North x0 [m].
+
+        Returns
+        -------
+        y_c : numpy.ndarray
+            East coordinate of the centreline [m].
+        theta : numpy.ndarray
+            Path angle θ, from north toward east [rad].
+        """
         _, _, yc, theta = _depth_terms(self, np.asarray(x, float), np.asarray(x, float) * 0.0, _NumpyOps)
         return yc, theta
 
     def cross_track(self, x, y):
-        """Cross-track distance e [m] from the centreline (> 0 east of it)."""
+        """Cross-track distance from the centreline (> 0 east of it).
+
+        Parameters
+        ----------
+        x, y : float or array_like
+            North x0 and east y0 [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            e = (y − y_c(x)) cos θ(x) [m].
+        """
         return _depth_terms(self, np.asarray(x, float), np.asarray(y, float), _NumpyOps)[1]
 
     # -- CasADi -----------------------------------------------------------
     def casadi_terms(self, x, y):
-        """(h, e, y_c, θ) as CasADi expressions of the symbols ``x``, ``y`` [m]."""
+        """The depth field as CasADi expressions of this channel's numbers.
+
+        Parameters
+        ----------
+        x, y : casadi.SX
+            North x0 and east y0 [m].
+
+        Returns
+        -------
+        tuple of casadi.SX
+            (h [m], e [m], y_c [m], θ [rad]).
+        """
         return _depth_terms(self, x, y, _casadi_ops())
 
     @classmethod
     def from_vector(cls, vec, structure):
-        """Inverse of :meth:`to_vector` for a structure (n_bends, n_stretches, n_shoals)."""
+        """The channel of a layout vector (inverse of :meth:`to_vector`).
+
+        Parameters
+        ----------
+        vec : array_like
+            The layout [m, rad] (:meth:`to_vector`'s order).
+        structure : (int, int, int)
+            (n_bends, n_stretches, n_shoals).
+
+        Returns
+        -------
+        ChannelBathymetry
+
+        Raises
+        ------
+        InputError
+            ``vec`` has the wrong length for ``structure``, or a value out of range.
+        """
         vec = [float(v) for v in np.asarray(vec, float).reshape(-1)]
         if len(vec) != vector_size(structure):
             raise InputError(f"layout vector has {len(vec)} numbers; structure {structure} needs "
@@ -166,7 +229,14 @@ class ChannelBathymetry:
         return (len(self.bends), len(self.stretches), len(self.shoals))
 
     def to_vector(self):
-        """All numbers as one float64 vector (order of :func:`symbolic_terms`)."""
+        """All numbers as one vector (the order of :func:`symbolic_terms`).
+
+        Returns
+        -------
+        numpy.ndarray
+            float64, length :func:`vector_size` (structure) [m, rad]: length, width,
+            transition, depth, bank_depth, then the bends, stretches and shoals row by row.
+        """
         flat = [self.length, self.width, self.transition, self.depth, self.bank_depth]
         for group in (self.bends, self.stretches, self.shoals):
             for row in group:
@@ -175,7 +245,17 @@ class ChannelBathymetry:
 
 
 def vector_size(structure):
-    """Length of :meth:`ChannelBathymetry.to_vector` for a structure (nb, ns, nk)."""
+    """Length of :meth:`ChannelBathymetry.to_vector` for a structure.
+
+    Parameters
+    ----------
+    structure : (int, int, int)
+        (n_bends, n_stretches, n_shoals).
+
+    Returns
+    -------
+    int
+    """
     nb, ns, nk = structure
     return 5 + 3 * nb + 3 * ns + 4 * nk
 
@@ -198,9 +278,23 @@ class _Layout:
 
 
 def symbolic_terms(x, y, P, structure):
-    """(h, e, y_c, θ) as CasADi expressions, the layout a symbol ``P`` (see to_vector).
+    """The depth field as CasADi expressions of a symbolic layout ``P``.
 
     One compiled Function then serves every random channel of the same structure.
+
+    Parameters
+    ----------
+    x, y : casadi.SX
+        North x0 and east y0 [m].
+    P : casadi.SX
+        Layout vector (:meth:`ChannelBathymetry.to_vector`'s order) [m, rad].
+    structure : (int, int, int)
+        (n_bends, n_stretches, n_shoals).
+
+    Returns
+    -------
+    tuple of casadi.SX
+        (h [m], e [m], y_c [m], θ [rad]).
     """
     return _depth_terms(_Layout(P, structure), x, y, _casadi_ops())
 
@@ -227,13 +321,31 @@ def _depth_terms(b, x, y, ops):
 
 def random_channel(rng, *, ship_length, beam, draft, min_h_over_d=1.3, max_h_over_d=3.0,
                    length_in_ship_lengths=12.0):
-    """A seeded random channel scaled to a ship; ``rng`` a ``numpy.random.Generator``.
+    """A seeded random channel scaled to a ship.
 
-    ship_length, beam, draft : the ship's L, B, d [m] (> 0).
-    min_h_over_d, max_h_over_d : range of h/d on the centreline (shoal stretches reach
-        down to ``min_h_over_d``; the nominal depth lies in the upper part).
-    length_in_ship_lengths : channel length / L.
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        20 uniform draws are taken from it.
+    ship_length, beam, draft : float
+        The ship's L, B, d [m] (> 0).
+    min_h_over_d, max_h_over_d : float
+        Range of h/d [-] on the centreline (shoal stretches reach down to
+        ``min_h_over_d``; the nominal depth lies in the upper part), 1 < min ≤ max.
+    length_in_ship_lengths : float
+        Channel length / L [-], ≥ 2.
 
+    Returns
+    -------
+    ChannelBathymetry
+
+    Raises
+    ------
+    InputError
+        An argument outside its range.
+
+    Notes
+    -----
     The centreline is always navigable (h/d ≥ ``min_h_over_d`` there up to the
     shoals' far tails, ≤ 2 % of their rise); the round shoals sit on the channel edges
     and narrow it locally, so a ship that cuts corners grounds.
@@ -288,8 +400,28 @@ def random_channel(rng, *, ship_length, beam, draft, min_h_over_d=1.3, max_h_ove
 
 def random_channel_vectors(rng, m, *, ship_length, beam, draft, min_h_over_d=1.3, max_h_over_d=3.0,
                            length_in_ship_lengths=12.0):
-    """m layouts of :func:`random_channel` at once, as rows of to_vector(), shape (m, 29).
+    """m layouts of :func:`random_channel` at once, as rows of to_vector().
 
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+    m : int
+        Number of channels, ≥ 0.
+    ship_length, beam, draft, min_h_over_d, max_h_over_d, length_in_ship_lengths : float
+        As :func:`random_channel` ([m], [-]).
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, 29)
+        Layouts [m, rad] of the structure (2, 2, 3).
+
+    Raises
+    ------
+    InputError
+        An argument outside its range.
+
+    Notes
+    -----
     Row i equals ``random_channel(rng, ...).to_vector()`` of the i-th of m successive
     calls on the same generator state (same 20 draws per channel, same formulas, in
     numpy over the batch; a test checks the equality). For the batched environment,
@@ -335,7 +467,22 @@ def random_channel_vectors(rng, m, *, ship_length, beam, draft, min_h_over_d=1.3
 
 
 def centreline_scalar(bends, x):
-    """(y_c [m], θ [rad]) at one north coordinate x [m] with Python floats (fast path)."""
+    """The centreline at one north coordinate, with Python floats (fast path).
+
+    Parameters
+    ----------
+    bends : sequence of (float, float, float)
+        (amplitude [m], wavelength [m], phase [rad]) per bend.
+    x : float
+        North x0 [m].
+
+    Returns
+    -------
+    y_c : float
+        East coordinate of the centreline [m].
+    theta : float
+        Path angle [rad].
+    """
     yc = slope = 0.0
     for a, lam, ph in bends:
         k = 2.0 * math.pi / lam

@@ -77,33 +77,55 @@ _X0, _Y0, _PSI = X0, Y0, PSI
 class NMPCParams:
     """Settings of :class:`NMPC` (weights are non-dimensional; see the module docstring).
 
-    horizon : N, prediction horizon in environment steps (> 0; 20 = 5 L/U0, 30 s for
-        the 7 m KVLCC2 model).
-    solver : "ipopt" or "sqpmethod" (with qrqp).
-    model : the controller's internal model, "default" | "deep" | "added-mass-only".
-    w_cross_track : weight of (e/(W/2))² per node (ChannelTransit) [-], ≥ 0.
-    w_heading : weight of the heading error squared per node [1/rad²], ≥ 0.
-    w_rudder : weight of (δ_cmd/δ_max)² per step [-], ≥ 0.
-    w_rudder_rate : weight of (Δδ_cmd/(ρ_max dt))² per step [-], ≥ 0.
-    w_terminal : factor on the tracking terms of the last node [-], ≥ 0.
-    w_slack : L1 and quadratic penalty weight of the soft channel/clearance
-        constraints [-], ≥ 0 (large: the slack is zero whenever a feasible plan exists).
-    edge_margin : distance kept between midship and the channel edge [beams], ≥ 0.
-    ukc_margin : under-keel clearance kept above the environment's grounding
-        threshold ukc_min [draughts], ≥ 0.
-    max_iter : iteration limit of the solver per environment step (≥ 1); reaching it
-        counts as a failed solve.
-    tol : optimality tolerance (IPOPT ``tol``; SQP dual tolerance) [-], > 0. IPOPT also
+    Parameters
+    ----------
+    horizon : int
+        N, prediction horizon in environment steps (> 0; 20 = 5 L/U0, 30 s for the 7 m
+        KVLCC2 model).
+    solver : {"ipopt", "sqpmethod"}
+        IPOPT, or CasADi's SQP method with qrqp.
+    model : {"default", "deep", "added-mass-only"}
+        The controller's internal model (:func:`controller_model`).
+    w_cross_track : float
+        Weight of (e/(W/2))² per node (ChannelTransit) [-], ≥ 0.
+    w_heading : float
+        Weight of the heading error squared per node [1/rad²], ≥ 0.
+    w_rudder : float
+        Weight of (δ_cmd/δ_max)² per step [-], ≥ 0.
+    w_rudder_rate : float
+        Weight of (Δδ_cmd/(ρ_max dt))² per step [-], ≥ 0.
+    w_terminal : float
+        Factor on the tracking terms of the last node [-], ≥ 0.
+    w_slack : float
+        L1 and quadratic penalty weight of the soft channel/clearance constraints [-],
+        ≥ 0 (large: the slack is zero whenever a feasible plan exists).
+    edge_margin : float
+        Distance kept between midship and the channel edge [beams], ≥ 0.
+    ukc_margin : float
+        Under-keel clearance kept above the environment's grounding threshold ukc_min
+        [draughts], ≥ 0.
+    max_iter : int
+        Iteration limit of the solver per environment step (≥ 1); reaching it counts as
+        a failed solve.
+    tol : float
+        Optimality tolerance (IPOPT ``tol``; SQP dual tolerance) [-], > 0. IPOPT also
         stops, as "acceptable", after 3 iterations with the error below 100 tol and a
         relative objective change below 1e-6: the model's actuator rate clip and its
         hull and rudder coefficients that switch with the sign of the drift angle are
         kinks, where the dual error stalls near 1e-3 while the plan no longer changes.
-    constr_tol : tolerance of the constraints (IPOPT ``constr_viol_tol``, also for the
-        acceptable stop; SQP primal tolerance) in the scaled units of the solver (state
-        defects relative to U0, U0/L, L, 1 rad, δ_max, n0; path constraints in half-widths
-        and draughts; command changes in rad) [-], > 0.
-    backend : "auto" (C code compiled with the system compiler and cached, else the
-        CasADi virtual machine), "compiled" (raises without a compiler) or "vm".
+    constr_tol : float
+        Tolerance of the constraints (IPOPT ``constr_viol_tol``, also for the acceptable
+        stop; SQP primal tolerance) in the scaled units of the solver (state defects
+        relative to U0, U0/L, L, 1 rad, δ_max, n0; path constraints in half-widths and
+        draughts; command changes in rad) [-], > 0.
+    backend : {"auto", "compiled", "vm"}
+        "auto": C code compiled with the system compiler and cached, else the CasADi
+        virtual machine; "compiled" raises without a compiler.
+
+    Raises
+    ------
+    InputError
+        A value outside its range or choices.
     """
 
     horizon: int = 20
@@ -143,13 +165,27 @@ class NMPCParams:
 
 
 def controller_model(name, core):
-    """The controller's internal ``MMGModel`` for ``name`` (one of :data:`MODELS`).
+    """The controller's internal model.
 
-    "default": the environment's own model (``core.model``, the complete shallow-water
-    model unless the environment was made with another); "deep": the deep-water model at
-    every depth (``model="deep"``); "added-mass-only": the BEM added masses with their
-    ideal-fluid terms, hull and interaction data of deep water (``model="added-mass-only"``)
-    — the two model-mismatch cases of docs/envs.md.
+    Parameters
+    ----------
+    name : {"default", "deep", "added-mass-only"}
+        "default": the environment's own model (``core.model``, the complete
+        shallow-water model unless the environment was made with another); "deep": the
+        deep-water model at every depth (``model="deep"``); "added-mass-only": the BEM
+        added masses with their ideal-fluid terms, hull and interaction data of deep
+        water (``model="added-mass-only"``) — the two model-mismatch cases of docs/envs.md.
+    core : envs.ship_model.ShipCore
+        The environment's ship and model.
+
+    Returns
+    -------
+    maneuver.model.MMGModel
+
+    Raises
+    ------
+    InputError
+        ``name`` not one of :data:`MODELS`.
     """
     if name not in MODELS:
         raise InputError(f"model = {name!r} is not one of {MODELS}")
@@ -413,11 +449,23 @@ def _transcription(core, params, task):
 class NMPC:
     """Receding-horizon NMPC autopilot for an environment (see the module docstring).
 
-    NMPC(env, params=None, **overrides): ``env`` a ChannelTransit-v0 or HeadingControl-v0
-    environment (possibly wrapped); ``params`` an :class:`NMPCParams`, or its fields as
-    keyword arguments. Call it with the observation (it reads the state from
-    ``env.unwrapped``) to get the action; ``reset()`` at every episode start (also done
-    automatically when the environment's time is 0).
+    Call it with the observation (it reads the state from ``env.unwrapped``) to get the
+    action; ``reset()`` at every episode start (also done automatically when the
+    environment's time is 0).
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+        A ChannelTransit-v0 or HeadingControl-v0 environment (possibly wrapped).
+    params : NMPCParams or None
+        The settings (None: defaults, with ``overrides``).
+    **overrides
+        Fields of :class:`NMPCParams` as keyword arguments (replace those of ``params``).
+
+    Raises
+    ------
+    InputError
+        ``params`` is not an NMPCParams, or ``env`` is not a supported environment.
 
     After each call: ``info`` (dict: ``solve_ms`` wall-clock time of the solver call,
     ``status``, ``iterations``, ``success``, ``fallback``, ``failures`` so far,
@@ -546,7 +594,13 @@ class NMPC:
 
     # -- control ------------------------------------------------------------------
     def control(self):
-        """Solve from the environment's current state; returns the rudder command [rad]."""
+        """Solve from the environment's current state.
+
+        Returns
+        -------
+        float
+            The rudder command δ_cmd [rad] to apply in this step.
+        """
         tr, b = self.tr, self.base
         if b.time < self._last_time:  # a new episode began without reset()
             self.reset()

@@ -1,12 +1,12 @@
 """numpydoc docstrings of the envs package, checked with the project's checker
 (tests/test_docstrings.py: Parameters match the signature, Returns, Raises, units)."""
 import pytest
-
 from test_docstrings import ROOT, check_source, module_file
 
 ENVS_MODULES = (
     "envs.base", "envs.inputs", "envs.ship_model", "envs.tasks", "envs.tasks.heading",
-    "envs.tasks.channel", "envs.heading", "envs.channel", "envs.vector", "envs.render",
+    "envs.tasks.channel", "envs.heading", "envs.channel", "envs.vector", "envs.render", "envs.bathymetry",
+    "envs.baselines", "envs.nmpc",
 )
 
 
