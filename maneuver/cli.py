@@ -52,6 +52,12 @@ def _common(p):
 
 
 def build_parser():
+    """The argparse parser of ``maneuver`` (turning, zigzag, scenarios).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     ap = argparse.ArgumentParser(prog="maneuver", description="MMG manoeuvres (Yasukawa & Yoshimura 2015) "
                                  "in water of finite depth: turning circle, zig-zag, depth-sensitivity study")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -99,8 +105,19 @@ def _finite_or_none(v):
 
 
 def depth_fields(h) -> dict:
-    """JSON representation of a depth: {"h_over_d": null, "deep": true} for deep water,
-    {"h_over_d": h, "deep": false} otherwise (docs/conventions.md)."""
+    """JSON representation of a depth ratio (docs/conventions.md).
+
+    Parameters
+    ----------
+    h : float
+        Water depth over draught h/d [-]; ``math.inf`` = deep water.
+
+    Returns
+    -------
+    dict
+        {"h_over_d": null, "deep": true} for deep water, {"h_over_d": h, "deep": false}
+        otherwise.
+    """
     deep = math.isinf(h)
     return {"h_over_d": None if deep else float(h), "deep": deep}
 
@@ -200,6 +217,19 @@ def _plot(args, runs, info):
 
 
 def main(argv=None) -> int:
+    """Run the ``maneuver`` command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0 success, 2 bad input (one line ``maneuver: error: ...`` on stderr),
+        1 a broken installation.
+    """
     args = build_parser().parse_args(argv)
     try:
         return _run(args)

@@ -32,7 +32,7 @@ def check_h_over_d(h_over_d, name: str = "h_over_d") -> float:
     Returns
     -------
     float
-        ``float(h_over_d)``.
+        ``float(h_over_d)`` [-].
 
     Raises
     ------
@@ -43,7 +43,19 @@ def check_h_over_d(h_over_d, name: str = "h_over_d") -> float:
 
 
 def d_over_h(h_over_d, name: str = "h_over_d") -> float:
-    """The model's depth coordinate s = d/h [-] of a checked h/d [-] (inf -> 0.0 exactly).
+    """The model's depth coordinate s = d/h of a checked h/d (inf -> 0.0 exactly).
+
+    Parameters
+    ----------
+    h_over_d : float
+        Water depth over draught h/d [-], > 1 or ``math.inf``.
+    name : str
+        Parameter name for the error message.
+
+    Returns
+    -------
+    float
+        d/h [-] in [0, 1).
 
     Raises
     ------
@@ -55,7 +67,18 @@ def d_over_h(h_over_d, name: str = "h_over_d") -> float:
 
 
 def h_over_d_of(d_over_h_value: float) -> float:
-    """h/d [-] of the coordinate s = d/h [-] (0 -> inf), for labels; no check."""
+    """h/d of the coordinate s = d/h (0 -> inf), for labels; no check.
+
+    Parameters
+    ----------
+    d_over_h_value : float
+        Draught over water depth d/h [-].
+
+    Returns
+    -------
+    float
+        h/d [-].
+    """
     return math.inf if d_over_h_value == 0.0 else 1.0 / d_over_h_value
 
 
@@ -70,6 +93,7 @@ def parse_h_over_d(values) -> list[float]:
     Returns
     -------
     list of float
+        h/d [-] in the given order.
 
     Raises
     ------

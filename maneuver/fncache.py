@@ -75,7 +75,12 @@ def _code_files() -> list[pathlib.Path]:
 
 
 def default_table_file() -> pathlib.Path:
-    """shallowmass.tables.DEFAULT_TABLE, found without importing shallowmass.tables."""
+    """shallowmass.tables.DEFAULT_TABLE, found without importing shallowmass.tables.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     spec = importlib.util.find_spec("shallowmass")
     return pathlib.Path(next(iter(spec.submodule_search_locations))) / "data" / "k_table_default.nc"
 
@@ -203,8 +208,22 @@ def table_data(ship, table=None, *, extrapolate=False):
 
 
 def factor_function(ship, table=None, *, extrapolate=False):
-    """The factor Function and its InertiaSource of :func:`table_data` (without the squat
-    fields): (casadi.Function "k_of_d_over_h", InertiaSource)."""
+    """The factor Function and its InertiaSource of :func:`table_data` (no squat fields).
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship as loaded.
+    table : None, str, pathlib.Path or KTable
+        As :func:`table_data`.
+    extrapolate : bool
+        As :func:`table_data`.
+
+    Returns
+    -------
+    (casadi.Function, InertiaSource)
+        "k_of_d_over_h": d/h [-] -> [k11, k22, k66] [-], and its source.
+    """
     fn, src, _ = table_data(ship, table, extrapolate=extrapolate)
     return fn, src
 
@@ -215,8 +234,9 @@ def _model_code_files() -> list[pathlib.Path]:
 
 
 def model_functions(ident: dict, kfun, build):
-    """A model's depth-coefficient and right-hand-side Functions, from the disk cache when
-    possible (building them is most of ``MMGModel()``'s time on the command line).
+    """A model's coefficient and right-hand-side Functions, from the disk cache when possible.
+
+    Building them is most of ``MMGModel()``'s time on the command line.
 
     Parameters
     ----------

@@ -34,12 +34,21 @@ LIMIT = "zero"
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class InertiaSource:
-    """Where the k factors come from.
+    """Where the k factors of a model come from.
 
-    kind: "estimate" (the chart with the C_b shift) or "table" (the user's table, no shift);
-    shift: (C_b − π/6)/2 for "estimate", 0 for "table" [-]; h_min: smallest tabulated
-    h/d of the three modes [-]; L_over_B, B_over_d: the ship's ratios [-];
-    table_source: a readable provenance string.
+    Parameters
+    ----------
+    kind : {"estimate", "table"}
+        "estimate": the shipped chart read with the C_b shift; "table": the user's table,
+        no shift.
+    shift : float
+        (C_b − π/6)/2 for "estimate", 0 for "table" [-].
+    h_min : float
+        Smallest tabulated h/d of the three modes [-].
+    L_over_B, B_over_d : float
+        The ship's ratios [-].
+    table_source : str
+        A readable provenance of the table.
     """
 
     kind: str
@@ -91,7 +100,19 @@ def _table_squat(ship, ktab, kind) -> dict | None:
 
 
 def apply_table_squat(ship, squat: dict | None):
-    """``ship`` with the squat fields of :func:`build_table_data` replaced (None: unchanged)."""
+    """The ship with the squat fields of :func:`build_table_data` replaced.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship as loaded.
+    squat : dict or None
+        squat_h_over_d, squat_C_s, squat_C_theta, squat_source; None: unchanged.
+
+    Returns
+    -------
+    maneuver.params.Ship
+    """
     if squat is None:
         return ship
     return dataclasses.replace(ship, squat_h_over_d=tuple(squat["squat_h_over_d"]),
@@ -132,10 +153,26 @@ def build_table_data(ship, table=None, *, extrapolate=False):
 
 
 def build_factor_function(ship, table=None, *, extrapolate=False):
-    """casadi.Function "k_of_d_over_h": s = d/h [-] -> [k11, k22, k66] [-] and its
-    InertiaSource (:func:`build_table_data` without the squat coefficients).
+    """The factor Function "k_of_d_over_h" and its InertiaSource (no squat coefficients).
 
-    Raises InputError if the ship's L/B or B/d lie outside the table (unless extrapolate).
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship.
+    table : None, str, pathlib.Path or KTable
+        As :func:`build_table_data`.
+    extrapolate : bool
+        As :func:`build_table_data`.
+
+    Returns
+    -------
+    (casadi.Function, InertiaSource)
+        d/h [-] -> [k11, k22, k66] [-], and where the factors come from.
+
+    Raises
+    ------
+    InputError
+        The ship's L/B or B/d lie outside the table (unless ``extrapolate``).
     """
     ktab, kind = _load(table)
     return _factor_function(ship, ktab, kind, extrapolate)
@@ -163,9 +200,18 @@ def _factor_function(ship, ktab, kind, extrapolate):
 
 
 def h_over_d_min(src: InertiaSource) -> float:
-    """Smallest h/d [-] the table answers for this source: its first node h_min plus the
-    C_b shift (the h/d whose effective depth h_e/d = h/d - shift is h_min; 0 for a hull
-    table)."""
+    """Smallest h/d [-] the table answers for this source: its first node plus the C_b shift.
+
+    Parameters
+    ----------
+    src : InertiaSource
+        The source.
+
+    Returns
+    -------
+    float
+        h_min + shift [-] (the h/d whose effective depth h_e/d = h/d − shift is h_min).
+    """
     return src.h_min + src.shift
 
 
@@ -199,7 +245,26 @@ def check_h_over_d(src: InertiaSource | None, h_over_d: float, *, extrapolate: b
 
 
 def check_depth(src, h_over_d, *, extrapolate):
-    """Deprecated name of :func:`check_h_over_d` (it checks a ratio, not a depth in metres)."""
+    """Deprecated name of :func:`check_h_over_d` (it checks a ratio, not a depth in metres).
+
+    Parameters
+    ----------
+    src : InertiaSource or None
+        As :func:`check_h_over_d`.
+    h_over_d : float
+        Water depth over draught h/d [-].
+    extrapolate : bool
+        As :func:`check_h_over_d`.
+
+    Returns
+    -------
+    None
+
+    Warns
+    -----
+    DeprecationWarning
+        Always.
+    """
     import warnings
 
     warnings.warn("maneuver.inertia.check_depth is deprecated; use check_h_over_d (same arguments)",

@@ -77,7 +77,25 @@ def _kinematic_rates(ds):
 
 
 def turning_metrics(ds) -> dict:
-    """Advance, transfer, tactical diameter, steady diameter [m and /L], speed loss [-]."""
+    """Turning-circle metrics of a run (module docstring: ITTC/IMO definitions).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset or Trajectory
+        A turning run (:func:`turning`): time [s], psi [rad], r [rad/s], x0, y0 [m], u,
+        v_m, speed [m/s], attrs["L"] [m].
+
+    Returns
+    -------
+    dict
+        advance, transfer, tactical_diameter, steady_turning_diameter [m]; the same over L
+        (``*_L`` [-]); speed_loss [-]; steady (bool); time_90deg, time_180deg [s].
+
+    Raises
+    ------
+    InputError
+        The heading did not change by 180 deg within the run.
+    """
     t = ds["time"].values
     psi, r = ds["psi"].values, ds["r"].values
     side = 1.0 if psi[-1] >= 0 else -1.0
@@ -128,7 +146,8 @@ def turning(model: M.MMGModel, *, rudder_deg=35.0, h_over_d=math.inf, t_final=No
     dt : float, optional
         Output interval [s] (default L/U/50).
     rtol, atol : float
-        CVODES tolerances (ignored when ``integrators`` is given).
+        CVODES relative [-] and absolute [state units] tolerances (ignored when
+        ``integrators`` is given).
     integrators : maneuver.simulate.Integrators, optional
         Prebuilt integrators of ``model`` (default: built once, kept on the model).
     output : {"dataset", "arrays"}
@@ -175,7 +194,19 @@ def _turning(model, h_over_d, d_over_h, *, rudder_deg=35.0, t_final=None, speed=
 
 
 class ZigZag:
-    """Zig-zag controller: rudder ±a, reversed when the heading passes ±b [rad]."""
+    """Zig-zag controller: rudder ±a, reversed when the heading passes ±b.
+
+    Parameters
+    ----------
+    a : float
+        Rudder angle [rad], > 0.
+    b : float
+        Heading change that reverses the rudder [rad], > 0.
+    n_cmd : float
+        Propeller revolutions held [1/s].
+    first : float
+        +1.0: starboard first; -1.0: port first [-].
+    """
 
     def __init__(self, a, b, n_cmd, first=1.0):
         self.a, self.b, self.n = a, b, n_cmd
@@ -183,18 +214,77 @@ class ZigZag:
         self.switch_times = []
 
     def command(self, t, x):
+        """The command [delta_cmd [rad], n_cmd [1/s]] at time t [s] and state x.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x : numpy.ndarray
+            State [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+
+        Returns
+        -------
+        numpy.ndarray
+            [delta_cmd, n_cmd] [rad, 1/s].
+        """
         return np.array([self.sign * self.a, self.n])
 
     def event(self, x):
         # the current rudder side turns toward +sign: switch when sign*psi reaches b
+        """Event function: sign · psi − b [rad]; the rudder reverses where it changes sign.
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            State [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+
+        Returns
+        -------
+        float
+            sign · psi − b [rad].
+        """
         return self.sign * x[M.PSI] - self.b
 
     def on_event(self, t, x):
+        """Record the reversal time and switch the rudder side.
+
+        Parameters
+        ----------
+        t : float
+            Located event time [s].
+        x : numpy.ndarray
+            State at t [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+        """
         self.switch_times.append(t)
         self.sign = -self.sign
 
 
 def zigzag_metrics(ds, switch_times, b_rad, first) -> dict:
+    """Zig-zag metrics of a run: the first and second overshoots.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset or Trajectory
+        A zig-zag run: time [s], psi [rad], r [rad/s].
+    switch_times : list of float
+        Rudder reversal times [s] (at least 3).
+    b_rad : float
+        Heading change of the reversals [rad].
+    first : float
+        +1.0 starboard first, -1.0 port first [-].
+
+    Returns
+    -------
+    dict
+        first/second_overshoot_deg [deg], first/second_overshoot_time [s],
+        first/second_execute_time [s].
+
+    Raises
+    ------
+    InputError
+        Fewer than 3 reversals (run too short or course-unstable model) or no overshoot peak.
+    """
     t = ds["time"].values
     psi, r = ds["psi"].values, ds["r"].values
     if len(switch_times) < 3:
@@ -220,8 +310,7 @@ def zigzag_metrics(ds, switch_times, b_rad, first) -> dict:
 
 def zigzag(model: M.MMGModel, *, angle_deg=10.0, heading_deg=None, h_over_d=math.inf, first="starboard",
            t_final=None, speed=None, dt=None, rtol=1e-9, atol=1e-9, integrators=None, output="dataset"):
-    """Zig-zag a/b test (IMO MSC.137(76)): rudder ±``angle_deg``, reversed when the heading
-    change reaches ±``heading_deg``.
+    """Zig-zag a/b test (IMO MSC.137(76)): rudder ±a, reversed at heading changes ±b.
 
     Parameters
     ----------
@@ -237,15 +326,23 @@ def zigzag(model: M.MMGModel, *, angle_deg=10.0, heading_deg=None, h_over_d=math
         Side of the first rudder execute.
     t_final : float, optional
         Simulated time [s] (default 40 L/U).
-    speed, dt, rtol, atol, integrators, output
+    speed : float, optional
+        Approach speed [m/s] (default the ship's).
+    dt : float, optional
+        Output interval [s] (default L/U/50).
+    rtol, atol : float
+        CVODES relative [-] and absolute [state units] tolerances (ignored when
+        ``integrators`` is given).
+    integrators : maneuver.simulate.Integrators, optional
+        Prebuilt integrators of ``model``.
+    output : {"dataset", "arrays"}
         As :func:`turning`.
 
     Returns
     -------
     (Dataset or Trajectory, dict)
-        The run (attrs also: switch_times [s]) and its metrics: first/second
-        overshoot angles ``*_overshoot_deg`` [deg], ``*_overshoot_time``,
-        ``*_execute_time`` [s], and the squat along the run.
+        The run (attrs also: switch_times [s]) and its metrics (:func:`zigzag_metrics`)
+        with the squat along the run.
 
     Raises
     ------
@@ -283,15 +380,37 @@ def _zigzag(model, h_over_d, d_over_h, *, angle_deg=10.0, heading_deg=None, firs
 
 
 def imo_criteria(model: M.MMGModel, *, full_scale_length=None, full_scale_speed=None, h_over_d=math.inf) -> dict:
-    """IMO MSC.137(76) manoeuvring standards in deep water (the criteria are for deep water).
+    """IMO MSC.137(76) manoeuvring standards (defined for deep water).
 
     Overshoot angles and distances in ship lengths are Froude invariant; the limits on the
-    overshoots depend on L/V at full scale: pass full_scale_length [m] and
-    full_scale_speed [m/s] for a model-scale ship (default: the ship's own L and speed).
-    Checked: turning ability (advance ≤ 4.5 L, tactical diameter ≤ 5 L, 35 deg both sides),
-    initial turning (10 deg rudder: ≤ 2.5 L travelled when the heading has changed 10 deg),
-    yaw checking (10/10 and 20/20 first overshoots, 10/10 second overshoot).
-    Not checked: the stopping ability (needs astern propulsion, outside this model).
+    overshoots depend on L/V at full scale. Checked: turning ability (advance ≤ 4.5 L,
+    tactical diameter ≤ 5 L, 35 deg both sides), initial turning (10 deg rudder: ≤ 2.5 L
+    travelled when the heading has changed 10 deg), yaw checking (10/10 and 20/20 first
+    overshoots, 10/10 second overshoot). Not checked: the stopping ability (needs astern
+    propulsion, outside this model).
+
+    Parameters
+    ----------
+    model : MMGModel
+        The model.
+    full_scale_length : float, optional
+        Full-scale length L [m] of a model-scale ship (default: the ship's own L).
+    full_scale_speed : float, optional
+        Full-scale speed V [m/s] (default: the ship's own approach speed).
+    h_over_d : float
+        Water depth over draught h/d [-] (default deep water, where the criteria apply).
+
+    Returns
+    -------
+    dict
+        L_over_V_s [s], the measured values (advance_L, tactical_diameter_L,
+        initial_turning_distance_L [-], overshoots [deg]), their limits and ``*_ok`` flags,
+        all_ok.
+
+    Raises
+    ------
+    InputError
+        A non-positive full-scale length or speed (and as :func:`turning`, :func:`zigzag`).
     """
     sh = model.ship
     Lf = sh.L if full_scale_length is None else check_range("full_scale_length", full_scale_length, 0, None, lo_open=True)

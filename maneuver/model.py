@@ -61,11 +61,22 @@ def _sat(x, lo, hi):
 
 
 def hull_forces(ship: Ship, u, v, r, corr=None):
-    """X_H, Y_H [N], N_H [N m] (about midship) from the polynomial model (Y&Y 2015 eq. 8).
+    """Hull forces of the polynomial model (Yasukawa & Yoshimura 2015, eq. 8), about midship.
 
-    ``corr``: optional dict of multipliers of the hull derivatives (keys of
-    :data:`maneuver.shallow.HULL_KEYS`; missing keys: 1), e.g. a shallow-water set.
-    Returns (X_H, Y_H, N_H, U_s, v', r').
+    Parameters
+    ----------
+    ship : Ship
+        The parameter set.
+    u, v, r : casadi.SX or float
+        Surge [m/s], sway velocity at midship [m/s] and yaw rate [rad/s].
+    corr : dict, optional
+        Multipliers of the hull derivatives (keys of :data:`maneuver.shallow.HULL_KEYS`;
+        missing keys: 1), e.g. a shallow-water set.
+
+    Returns
+    -------
+    tuple
+        (X_H [N], Y_H [N], N_H [N m], U_s [m/s] the smoothed speed, v' [-], r' [-]).
     """
     eps = EPS_SPEED * ship.speed
     Us2 = u * u + v * v + eps * eps
@@ -89,10 +100,31 @@ def hull_forces(ship: Ship, u, v, r, corr=None):
 
 
 def propeller_rudder(ship: Ship, u, v, r, delta, n, Us, rp, corr=None):
-    """X_P, X_R, Y_R [N], N_R [N m] (Y&Y 2015 eqs. 10-22) and diagnostics.
+    """Propeller thrust and rudder forces (Yasukawa & Yoshimura 2015, eqs. 10-22).
 
-    ``corr``: optional multipliers "w_P0" (of w_P0), "one_minus_t_P" (of 1 - t_P) and
-    "gamma_R" (of both gamma_R), e.g. a shallow-water set; missing keys: 1.
+    Parameters
+    ----------
+    ship : Ship
+        The parameter set.
+    u, v, r : casadi.SX or float
+        Surge [m/s], sway velocity at midship [m/s] and yaw rate [rad/s].
+    delta : casadi.SX or float
+        Rudder angle [rad].
+    n : casadi.SX or float
+        Propeller revolutions [1/s].
+    Us : casadi.SX or float
+        Smoothed speed [m/s] (from :func:`hull_forces`).
+    rp : casadi.SX or float
+        Non-dimensional yaw rate r' = r L / U_s [-].
+    corr : dict, optional
+        Multipliers "w_P0" (of w_P0), "one_minus_t_P" (of 1 - t_P) and "gamma_R" (of both
+        gamma_R), e.g. a shallow-water set; missing keys: 1.
+
+    Returns
+    -------
+    tuple
+        (X_P [N], X_R [N], Y_R [N], N_R [N m], diagnostics dict: beta [rad], thrust [N],
+        F_N [N], u_R, v_R [m/s]).
     """
     eps = EPS_SPEED * ship.speed
     c = corr or {}
@@ -182,6 +214,24 @@ class MMGModel:
         Legacy keywords (before the complete model): inertia="corrected"/"deep" and a set
         name or False. ``MMGModel(ship, inertia="deep")`` is the deep-water model,
         ``inertia="corrected"`` alone the added-mass-only model. Not combinable with model=.
+
+    Attributes
+    ----------
+    ship : Ship
+        The parameter set (with a hull table's squat coefficients, if any).
+    coefficients : casadi.Function
+        "mmg_coefficients"(p) -> c: the depth-only numbers of the model (k11, k22, k66,
+        the set's applied ratios, a NaN guard outside 0 ≤ d/h < 1).
+    dynamics_c : casadi.Function
+        "mmg_c"(x, u, c) -> xdot: the right-hand side given those numbers.
+    inertia_source : InertiaSource or None
+        Where the k factors come from (None with deep-water inertia).
+
+    Raises
+    ------
+    InputError
+        Unknown ship, model or correction set, a set with a model that takes none, both
+        keyword forms, or a table that does not cover the ship (unless ``extrapolate``).
     """
 
     def __init__(self, ship: Ship | str = "kvlcc2", *, model: str | None = None, hull_correction=None,
@@ -261,13 +311,19 @@ class MMGModel:
 
     @property
     def factor_function(self) -> ca.Function:
-        """casadi Function "k_of_d_over_h": d/h [-] -> [k11, k22, k66] [-], the factors the
-        dynamics use (all 1 with deep-water inertia)."""
+        """casadi.Function "k_of_d_over_h": d/h [-] -> [k11, k22, k66] [-] (all 1 with deep inertia)."""
         return self._kfun
 
     def describe(self) -> dict:
-        """What this model is, for labelling outputs: model, label, hull_correction (set
-        name or "none") and its citation, inertia source."""
+        """What this model is, for labelling outputs.
+
+        Returns
+        -------
+        dict
+            model, label, hull_correction (set name or "none"), hull_correction_source (its
+            citation or None), inertia ("corrected" or "deep"), inertia_source (the table's
+            provenance or None), extrapolate.
+        """
         hc = self.hull_correction
         return {"model": self.model, "label": self.label, "hull_correction": hc,
                 "hull_correction_source": None if hc == _shallow.NONE else _shallow.module(hc).CITATION,
@@ -382,7 +438,25 @@ class MMGModel:
         return ca.Function("step", [x, uc, p, dt], [xn], ["x", "u", "p", "dt"], ["x_next"])
 
     def step_map(self, n: int, parallelization: str = "serial") -> ca.Function:
-        """``step`` mapped over n columns: x (8×n), u (2×n), p (1×n), dt (1×n) -> 8×n."""
+        """The RK4 ``step`` mapped over n columns.
+
+        Parameters
+        ----------
+        n : int
+            Number of columns, >= 1.
+        parallelization : str
+            CasADi map mode ("serial", "openmp", "thread").
+
+        Returns
+        -------
+        casadi.Function
+            x (8 × n), u (2 × n), p (1 × n), dt [s] (1 × n) -> x_next (8 × n).
+
+        Raises
+        ------
+        InputError
+            n < 1.
+        """
         n = int(check_range("n", n, 1, None))
         return self.step.map(n, parallelization)
 
@@ -403,14 +477,14 @@ class MMGModel:
         Returns
         -------
         float
-            ``float(h_over_d)``.
+            ``float(h_over_d)`` [-].
 
         Raises
         ------
         InputError
-            h/d ≤ 1 or NaN; or below the table's first node (with the C_b shift for the
-            shipped chart) or below the correction set's validity range, unless the model
-            was built with ``extrapolate=True``.
+            h/d ≤ 1 or NaN; or below the table's first node (with the C_b shift for the shipped
+            chart) or below the correction set's validity range, unless the model was built
+            with ``extrapolate=True``.
         """
         h = _depth.check_h_over_d(h_over_d)
         if self.inertia == "corrected":
@@ -420,15 +494,29 @@ class MMGModel:
         return h
 
     def d_over_h(self, h_over_d) -> float:
-        """The model's depth coordinate s = d/h [-] (0.0 = deep water) of h/d [-], checked
-        once as :meth:`check_h_over_d` (which lists the errors raised)."""
+        """The model's depth coordinate s = d/h of a depth ratio, checked once.
+
+        Parameters
+        ----------
+        h_over_d : float
+            Water depth over draught h/d [-], > 1; ``math.inf`` = deep water.
+
+        Returns
+        -------
+        float
+            d/h [-] in [0, 1), 0.0 exactly for deep water.
+
+        Raises
+        ------
+        InputError
+            As :meth:`check_h_over_d`.
+        """
         h = self.check_h_over_d(h_over_d)
         return 0.0 if math.isinf(h) else 1.0 / h
 
     @property
     def h_over_d_min(self) -> float:
-        """Smallest h/d [-] this model answers without extrapolation (the larger of the
-        table's and the correction set's limits; 1.0 for the deep-water model)."""
+        """Smallest h/d [-] answered without extrapolation (table and set limits; 1.0 if deep)."""
         lim = 1.0
         if self.inertia_source is not None:
             lim = max(lim, _inertia.h_over_d_min(self.inertia_source))
@@ -438,13 +526,24 @@ class MMGModel:
 
     @property
     def table_h_over_d_min(self) -> float:
-        """Smallest h/d [-] the k table answers at all: its first node, plus the C_b shift for
-        the shipped chart (1.0 for deep-water inertia). Below it even ``extrapolate=True``
-        continues the table linearly; the environments treat it as a hard limit."""
+        """Smallest h/d [-] the k table answers at all (first node + C_b shift; 1.0 if deep).
+
+        Below it even ``extrapolate=True`` only continues the table linearly; the environments
+        treat it as a hard limit.
+        """
         return 1.0 if self.inertia_source is None else _inertia.h_over_d_min(self.inertia_source)
 
     def is_extrapolated(self, h_over_d) -> bool:
-        """True where h/d [-] lies below :attr:`h_over_d_min` (answered only with extrapolate).
+        """True where h/d lies below :attr:`h_over_d_min` (answered only with ``extrapolate``).
+
+        Parameters
+        ----------
+        h_over_d : float
+            Water depth over draught h/d [-], > 1 or ``math.inf``.
+
+        Returns
+        -------
+        bool
 
         Raises
         ------
@@ -457,7 +556,17 @@ class MMGModel:
         return (not math.isinf(h)) and h < self.h_over_d_min
 
     def parameters(self, h_over_d=math.inf) -> np.ndarray:
-        """Parameter vector p = [d/h] [-] of the dynamics for h/d [-] (inf = deep water).
+        """Parameter vector p = [d/h] of the dynamics for a depth ratio.
+
+        Parameters
+        ----------
+        h_over_d : float
+            Water depth over draught h/d [-], > 1; ``math.inf`` (default) = deep water.
+
+        Returns
+        -------
+        numpy.ndarray
+            p, shape (1,), d/h [-].
 
         Raises
         ------
@@ -467,8 +576,17 @@ class MMGModel:
         return np.array([self.d_over_h(h_over_d)])
 
     def factors(self, h_over_d=math.inf) -> dict:
-        """The factors k11, k22, k66 [-] multiplying m_x, m_y, J_z at h/d [-] (1.0 each with
-        deep-water inertia), as a dict of floats.
+        """The factors k11, k22, k66 multiplying m_x, m_y, J_z at a depth ratio.
+
+        Parameters
+        ----------
+        h_over_d : float
+            Water depth over draught h/d [-], > 1; ``math.inf`` (default) = deep water.
+
+        Returns
+        -------
+        dict
+            {"k11", "k22", "k66"}: floats [-] (1.0 each with deep-water inertia).
 
         Raises
         ------
@@ -482,7 +600,23 @@ class MMGModel:
         return {"k11": float(k[0]), "k22": float(k[1]), "k66": float(k[2])}
 
     def surge_equilibrium_n(self, speed: float) -> float:
-        """Propeller revolutions [1/s] with du/dt = 0 at u = speed, v = r = delta = 0."""
+        """Propeller revolutions with du/dt = 0 at u = speed, v = r = delta = 0.
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed [m/s], > 0.
+
+        Returns
+        -------
+        float
+            n [1/s] (the positive root of the quadratic thrust balance).
+
+        Raises
+        ------
+        InputError
+            speed ≤ 0, or no positive revolutions balance the resistance (ship data).
+        """
         speed = check_range("speed", speed, 0.0, None, lo_open=True)
         sh = self.ship
         # X_H(speed) + (1 - t_P) T(n) = 0 with T quadratic in n: solve exactly
@@ -501,9 +635,25 @@ class MMGModel:
         return (-b + math.sqrt(disc)) / (2 * a)
 
     def initial_state(self, speed=None, *, n_prop=None) -> np.ndarray:
-        """Straight-ahead state at `speed` [m/s] (default: the ship's approach speed).
+        """Straight-ahead state at a forward speed.
 
-        n_prop [1/s]: default the ship file's value if given, else the surge equilibrium.
+        Parameters
+        ----------
+        speed : float, optional
+            Forward speed [m/s] (default: the ship's approach speed).
+        n_prop : float, optional
+            Propeller revolutions [1/s] (default: the ship file's value at the approach speed
+            if given, else the surge equilibrium).
+
+        Returns
+        -------
+        numpy.ndarray
+            x (8 entries, :data:`STATE_NAMES`) [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+
+        Raises
+        ------
+        InputError
+            speed ≤ 0 or n_prop < 0 (and as :meth:`surge_equilibrium_n`).
         """
         speed = self.ship.speed if speed is None else check_range("speed", speed, 0.0, None, lo_open=True)
         if n_prop is None:
@@ -516,7 +666,23 @@ class MMGModel:
         return x
 
     def check_state(self, x) -> np.ndarray:
-        """Validate a state vector (finite, 8 numbers, |delta| within the rudder limit)."""
+        """Validate a state vector.
+
+        Parameters
+        ----------
+        x : array_like
+            8 finite numbers (:data:`STATE_NAMES`) [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+
+        Returns
+        -------
+        numpy.ndarray
+            x as float array [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+
+        Raises
+        ------
+        InputError
+            Wrong size, a non-finite entry, or |delta| beyond the rudder limit.
+        """
         x = np.asarray(x, dtype=float).reshape(-1)
         if x.size != NX:
             raise InputError(f"state has {x.size} entries; expected {NX} {STATE_NAMES}")
@@ -529,7 +695,23 @@ class MMGModel:
         return x
 
     def check_command(self, uc) -> np.ndarray:
-        """Validate a command (delta_cmd within ±rudder_limit [rad], n_cmd >= 0 [1/s])."""
+        """Validate a command vector.
+
+        Parameters
+        ----------
+        uc : array_like
+            [delta_cmd [rad] within ±rudder_limit, n_cmd [1/s] ≥ 0].
+
+        Returns
+        -------
+        numpy.ndarray
+            uc as float array [rad, 1/s].
+
+        Raises
+        ------
+        InputError
+            Wrong size or an entry out of range.
+        """
         uc = np.asarray(uc, dtype=float).reshape(-1)
         if uc.size != NU:
             raise InputError(f"command has {uc.size} entries; expected {NU} {COMMAND_NAMES}")

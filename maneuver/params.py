@@ -44,15 +44,89 @@ WAKE_MODELS = ("mmg2015", "exp4")
 class Ship:
     """MMG parameter set of one ship (Yasukawa & Yoshimura 2015 notation).
 
-    Dimensional: L, B, d [m], volume [m³], x_G [m] (from midship, forward +), D_P, H_R [m],
-    A_R [m²], rho [kg/m³], speed [m/s] (approach speed), n_prop [1/s] (None: solved for
-    surge equilibrium at `speed`), rudder_limit [rad], rudder_rate [rad/s],
-    wake_model: "mmg2015" ((1-w_P)/(1-w_P0) = 1 + (1-exp(-C_1|beta_P|))(C_2-1), Y&Y 2015) or
-    "exp4" (w_P = w_P0 exp(-4 beta_P^2), the older form used e.g. by shipmmg),
-    rudder_time_constant [s], prop_rate [1/s²], prop_time_constant [s].
-    Non-dimensional (primed in the paper): k_zz (radius of gyration / L), C_b, m_x, m_y,
-    J_z (by ½ρL²d, ½ρL⁴d), hull derivatives, propeller and rudder interaction factors
-    (x_P, x_H, x_R, l_R are divided by L).
+    Non-dimensional MMG coefficients are primed in the paper: forces by ½ρL d U², moments
+    by ½ρL² d U²; x_P, x_H, x_R, l_R are divided by L.
+
+    Parameters
+    ----------
+    name, source : str
+        Label and citation of the data.
+    L, B, d : float
+        Length between perpendiculars, beam and draught [m].
+    volume : float
+        Displaced volume [m³].
+    x_G : float
+        Longitudinal centre of gravity from midship, forward + [m].
+    C_b : float
+        Block coefficient [-], in (0, 1].
+    k_zz : float
+        Yaw radius of gyration / L [-].
+    D_P, H_R : float
+        Propeller diameter and rudder span [m].
+    A_R : float
+        Rudder area [m²].
+    rho : float
+        Water density [kg/m³].
+    m_x, m_y, J_z : float
+        Deep-water added masses and added moment of inertia, m_x/(½ρL²d), m_y/(½ρL²d),
+        J_z/(½ρL⁴d) [-].
+    R_0 : float
+        Resistance coefficient R_0' [-].
+    X_vv, X_vr, X_rr, X_vvvv : float
+        Surge hull derivatives [-].
+    Y_v, Y_r, Y_vvv, Y_vvr, Y_vrr, Y_rrr : float
+        Sway hull derivatives [-].
+    N_v, N_r, N_vvv, N_vvr, N_vrr, N_rrr : float
+        Yaw hull derivatives [-].
+    t_P, w_P0 : float
+        Thrust deduction and wake fraction in straight motion [-], in [0, 1).
+    x_P : float
+        Propeller position x_P/L [-].
+    k_0, k_1, k_2 : float
+        K_T(J) = k_0 + k_1 J + k_2 J² [-].
+    C_1, C_2_plus, C_2_minus : float
+        Wake-change coefficients of the "mmg2015" wake model [-].
+    t_R, a_H : float
+        Rudder steering-resistance deduction and rudder-force increase factor [-].
+    x_H, x_R : float
+        Positions of the additional lateral force and of the rudder, / L [-].
+    gamma_R_minus, gamma_R_plus : float
+        Flow-straightening coefficients for beta_R < 0 and > 0 [-].
+    l_R : float
+        Effective longitudinal rudder position / L [-].
+    epsilon, kappa : float
+        Wake-ratio and inflow-speed coefficients of the rudder [-].
+    f_alpha : float
+        Rudder lift-gradient coefficient [-].
+    rudder_limit : float
+        Hard-over rudder angle [rad], in (0, π/2].
+    rudder_rate : float
+        Steering rate limit [rad/s].
+    rudder_time_constant : float
+        Rudder servo time constant [s].
+    prop_rate : float
+        Propeller acceleration limit [1/s²].
+    prop_time_constant : float
+        Propeller servo time constant [s].
+    speed : float
+        Approach speed [m/s].
+    n_prop : float, optional
+        Propeller revolutions [1/s] at the approach speed (None: solved for surge equilibrium).
+    wake_model : {"mmg2015", "exp4"}
+        "mmg2015": (1-w_P)/(1-w_P0) = 1 + (1-exp(-C_1|beta_P|))(C_2-1) (Y&Y 2015); "exp4":
+        w_P = w_P0 exp(-4 beta_P²), the older form used e.g. by shipmmg.
+    squat_h_over_d : tuple of float, optional
+        Depth nodes h/d [-] of the squat coefficients (increasing, > 1).
+    squat_C_s, squat_C_theta : tuple of float, optional
+        Squat sinkage and trim coefficients [-] at those nodes (maneuver.squat).
+    squat_source : str, optional
+        Where the squat coefficients come from.
+
+    Raises
+    ------
+    InputError
+        A value outside its range (the message names the field), an unknown wake model, or
+        incomplete squat data.
     """
 
     name: str
@@ -156,7 +230,13 @@ class Ship:
         return self.D_P / self.H_R
 
     def added_masses_deep(self) -> tuple[float, float, float]:
-        """Deep-water m_x, m_y [kg], J_z [kg m²] from the non-dimensional values."""
+        """Deep-water added masses from the non-dimensional values.
+
+        Returns
+        -------
+        tuple of float
+            (m_x [kg], m_y [kg], J_z [kg m²]).
+        """
         half = 0.5 * self.rho * self.L**2 * self.d
         return self.m_x * half, self.m_y * half, self.J_z * half * self.L**2
 
@@ -189,7 +269,25 @@ def _read(path: pathlib.Path) -> dict:
 
 
 def ship_from_dict(data: dict, *, origin: str = "<dict>") -> Ship:
-    """Build a Ship from the parsed TOML structure (see module docstring)."""
+    """Build a Ship from the parsed TOML structure (module docstring: the sections).
+
+    Parameters
+    ----------
+    data : dict
+        The parsed file: sections [geometry] ... [operation], optional [squat].
+    origin : str
+        Where the data come from, for the error messages.
+
+    Returns
+    -------
+    Ship
+
+    Raises
+    ------
+    InputError
+        Unknown or missing sections or keys, a malformed [squat] section, or a value out of
+        range.
+    """
     kw = {"name": str(data.get("name", origin)), "source": str(data.get("source", "user file"))}
     extra = set(data) - set(_SECTIONS) - {"name", "source", "squat"}
     if extra:
@@ -231,12 +329,34 @@ def ship_from_dict(data: dict, *, origin: str = "<dict>") -> Ship:
 
 
 def shipped_ships() -> list[str]:
-    """Names accepted by :func:`load_ship` besides file paths."""
+    """Names accepted by :func:`load_ship` besides file paths.
+
+    Returns
+    -------
+    list of str
+    """
     return sorted(p.stem for p in DATA_DIR.glob("*.toml"))
 
 
 def load_ship(name_or_path: str | pathlib.Path = "kvlcc2") -> Ship:
-    """Load a shipped parameter set by name ("kvlcc2", "kvlcc2_full") or a TOML file path."""
+    """Load a shipped parameter set or a TOML ship file.
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path
+        A shipped name ("kvlcc2", "kvlcc2_full"; :func:`shipped_ships`) or the path of a
+        TOML file with the same sections (docs/own_ship.md).
+
+    Returns
+    -------
+    Ship
+
+    Raises
+    ------
+    InputError
+        Neither a shipped name nor an existing file, invalid TOML, or bad contents
+        (:func:`ship_from_dict`).
+    """
     text = str(name_or_path)
     candidate = DATA_DIR / f"{text}.toml"
     if candidate.is_file() and "/" not in text and not text.endswith(".toml"):

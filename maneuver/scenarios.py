@@ -52,8 +52,25 @@ DECOMPOSITION = ("deep", "added-mass-only", "hull-only", "complete")
 
 
 def configurations(sets=None) -> list[tuple[str, str]]:
-    """(model, hull_correction) pairs of a study: the decomposition at the default set, then
-    the complete model with every other set."""
+    """The (model, hull_correction) pairs of a study.
+
+    The decomposition at the default set (deep, added masses only, hull only, complete),
+    then the complete model with every other set.
+
+    Parameters
+    ----------
+    sets : sequence of str, optional
+        Correction sets (default :func:`maneuver.shallow.set_names`, the default set first).
+
+    Returns
+    -------
+    list of (str, str)
+
+    Raises
+    ------
+    InputError
+        An unknown set name.
+    """
     sets = _shallow.set_names() if sets is None else tuple(_shallow.check_set(s) for s in sets)
     default = sets[0]
     out = [("deep", "none"), ("added-mass-only", "none"), ("hull-only", default), ("complete", default)]
@@ -63,9 +80,43 @@ def configurations(sets=None) -> list[tuple[str, str]]:
 
 def run_scenarios(out_dir, *, ship="kvlcc2", depths=DEFAULT_DEPTHS, rudder_deg=35.0, zigzag_angles=(10.0, 20.0),
                   table=None, extrapolate=False, plots=True, sets=None, progress=None) -> list[dict]:
-    """Run the depth-sensitivity study; returns the rows written to scenarios.csv.
+    """Run the depth-sensitivity study and write its files (module docstring) to ``out_dir``.
 
-    progress: optional callable(str) told which configuration runs (the CLI prints it).
+    Parameters
+    ----------
+    out_dir : str or pathlib.Path
+        Output directory (created).
+    ship : str or Ship
+        Ship name or TOML file.
+    depths : sequence of float
+        Water depth over draught h/d [-] of the study (> 1; ``math.inf`` = deep water);
+        every one is checked for every model before the first run.
+    rudder_deg : float
+        Turning-circle rudder angle [deg].
+    zigzag_angles : sequence of float
+        Zig-zag a = b angles [deg].
+    table : None, path or KTable
+        As :class:`maneuver.model.MMGModel`.
+    extrapolate : bool
+        Allow depths below the validity ranges (rows labelled ``extrapolated``).
+    plots : bool
+        Write the PNG figures.
+    sets : sequence of str, optional
+        Correction sets (:func:`configurations`).
+    progress : callable, optional
+        Called with a text naming each configuration as it starts (the CLI prints it).
+
+    Returns
+    -------
+    list of dict
+        The rows of scenarios.csv: manoeuvre, model, hull_correction, h_over_d [-], k11,
+        k22, k66 [-], the metrics (distances in L, angles [deg], times [s]), extrapolated,
+        note (why a run has no metric).
+
+    Raises
+    ------
+    InputError
+        A bad ship, set, table or depth (before any run).
     """
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

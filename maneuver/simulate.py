@@ -24,9 +24,19 @@ from . import model as M
 class Integrators:
     """CVODES integrators of one model, built once and cached.
 
-    ``advance(x, u, p, T)``: state after duration T [s] (time normalised to [0, 1] with
-    T a parameter, so one integrator serves every duration).
-    ``grid(x, u, p, times)``: states on a time grid with constant command.
+    Parameters
+    ----------
+    model : MMGModel
+        The model (its ``coefficients`` and ``dynamics_c``).
+    rtol : float
+        Relative tolerance [-], in (0, 1].
+    atol : float
+        Absolute tolerance [state units], > 0.
+
+    Raises
+    ------
+    InputError
+        A tolerance out of range.
     """
 
     def __init__(self, model: M.MMGModel, *, rtol=1e-9, atol=1e-9):
@@ -57,6 +67,24 @@ class Integrators:
         return c
 
     def advance(self, x, u, p, T):
+        """State after a duration T with constant command (time normalised to [0, 1]).
+
+        Parameters
+        ----------
+        x : array_like
+            State [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+        u : array_like
+            Command [rad, 1/s].
+        p : array_like
+            Parameter vector [d/h] [-].
+        T : float
+            Duration [s] (≤ 0: x unchanged).
+
+        Returns
+        -------
+        numpy.ndarray
+            The state after T [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+        """
         if T <= 0:
             return np.asarray(x, dtype=float).copy()
         q = np.concatenate([np.ravel(u), self._coefficients(p), [T]])
@@ -65,6 +93,24 @@ class Integrators:
         return self._adv(x0=x, p=q)["xf"].full().ravel()  # .full(): 5x faster than np.asarray(DM)
 
     def grid(self, x, u, p, times):
+        """States on a time grid with constant command.
+
+        Parameters
+        ----------
+        x : array_like
+            State at times[0] [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+        u : array_like
+            Command [rad, 1/s].
+        p : array_like
+            Parameter vector [d/h] [-].
+        times : array_like
+            Increasing output times [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            States, shape (8, len(times)), column 0 = x [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+        """
         times = np.asarray(times, dtype=float)
         key = (times[0], times[-1], times.size, float(times[1] - times[0]) if times.size > 1 else 0.0)
         ev = self._grid_cache.get(key)
@@ -103,9 +149,24 @@ class _GridEvaluator:
 
 
 def integrators_of(model: M.MMGModel, *, rtol=1e-9, atol=1e-9) -> Integrators:
-    """The model's Integrators at these tolerances, built on first use and kept on the model:
-    repeated ``turning(model)`` / ``zigzag(model)`` calls without ``integrators=`` do not
-    rebuild the CVODES integrators (about half of a call's time otherwise)."""
+    """The model's Integrators at these tolerances, built on first use and kept on the model.
+
+    Repeated ``turning(model)`` / ``zigzag(model)`` calls without ``integrators=`` do not
+    rebuild the CVODES integrators (about half of a call's time otherwise).
+
+    Parameters
+    ----------
+    model : MMGModel
+        The model.
+    rtol : float
+        Relative tolerance [-].
+    atol : float
+        Absolute tolerance [state units].
+
+    Returns
+    -------
+    Integrators
+    """
     cache = model.__dict__.setdefault("_integrators_by_tolerance", {})
     key = (float(rtol), float(atol))
     ig = cache.get(key)
@@ -115,18 +176,60 @@ def integrators_of(model: M.MMGModel, *, rtol=1e-9, atol=1e-9) -> Integrators:
 
 
 class ConstantCommand:
-    """delta_cmd [rad], n_cmd [1/s] held for the whole run."""
+    """A command held for the whole run.
+
+    Parameters
+    ----------
+    delta_cmd : float
+        Rudder angle commanded [rad].
+    n_cmd : float
+        Propeller revolutions commanded [1/s].
+    """
 
     def __init__(self, delta_cmd, n_cmd):
         self.u = np.array([delta_cmd, n_cmd], dtype=float)
 
     def command(self, t, x):
+        """The command [delta_cmd, n_cmd] at any time.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x : numpy.ndarray
+            State [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+
+        Returns
+        -------
+        numpy.ndarray
+            [delta_cmd, n_cmd] [rad, 1/s].
+        """
         return self.u
 
     def event(self, x):
+        """No events (None).
+
+        Parameters
+        ----------
+        x : numpy.ndarray
+            State [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+
+        Returns
+        -------
+        None
+        """
         return None
 
     def on_event(self, t, x):
+        """Never called (no events).
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x : numpy.ndarray
+            State [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+        """
         pass
 
 
@@ -143,8 +246,8 @@ def simulate(model: M.MMGModel, *, t_final, h_over_d=math.inf, x0=None, controll
     h_over_d : float
         Water depth over draught h/d [-], > 1; ``math.inf`` (default) = deep water.
     x0 : array_like, optional
-        Initial state (8 entries, :data:`maneuver.model.STATE_NAMES`, SI units and
-        radians); default the straight run at the approach speed.
+        Initial state (8 entries, :data:`maneuver.model.STATE_NAMES`)
+        [m/s, m/s, rad/s, m, m, rad, rad, 1/s]; default the straight run at the approach speed.
     controller : object, optional
         ``command(t, x) -> [delta_cmd [rad], n_cmd [1/s]]``, ``event(x) -> float | None``
         (a piece of constant command ends where it changes sign; its time is located to
@@ -153,7 +256,8 @@ def simulate(model: M.MMGModel, *, t_final, h_over_d=math.inf, x0=None, controll
     dt : float, optional
         Output interval [s] (default L/U/50), in (0, t_final].
     rtol, atol : float
-        CVODES relative and absolute tolerances (ignored when ``integrators`` is given).
+        CVODES relative [-] and absolute [state units] tolerances (ignored when
+        ``integrators`` is given).
     event_tol : float
         Tolerance [s] of the located event times.
     integrators : Integrators, optional
@@ -316,7 +420,22 @@ def _trajectory(model, times, X, Ucmd, h_over_d, d_over_h, ig, label):
 
 
 def rhs_numpy(model: M.MMGModel, u, p):
-    """f(t, x) for scipy.integrate.solve_ivp on the same right-hand side (command u constant)."""
+    """f(t, x) for scipy.integrate.solve_ivp on the model's right-hand side, command constant.
+
+    Parameters
+    ----------
+    model : MMGModel
+        The model (its ``dynamics``).
+    u : array_like
+        Command [rad, 1/s].
+    p : array_like
+        Parameter vector [d/h] [-].
+
+    Returns
+    -------
+    callable
+        fun(t [s], x) -> xdot (numpy, 8 entries).
+    """
     f = model.dynamics
 
     def fun(t, x):
@@ -326,6 +445,23 @@ def rhs_numpy(model: M.MMGModel, u, p):
 
 
 def check_finite_state(x):
+    """A state as a float array, refused if any entry is NaN or infinite.
+
+    Parameters
+    ----------
+    x : array_like
+        State [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        x [m/s, m/s, rad/s, m, m, rad, rad, 1/s].
+
+    Raises
+    ------
+    InputError
+        A NaN or infinite entry.
+    """
     x = np.asarray(x, dtype=float)
     if not np.all(np.isfinite(x)):
         raise InputError("state contains NaN or inf")

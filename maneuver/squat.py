@@ -34,12 +34,37 @@ FH2_MAX = 0.999  # the symbolic form evaluates Tuck's factor at min(F_h², FH2_M
 
 
 def has_squat(ship) -> bool:
-    """True when the ship file carries squat coefficients."""
+    """True when the ship carries squat coefficients (its file's ``[squat]`` or a hull table's).
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship.
+
+    Returns
+    -------
+    bool
+    """
     return ship.squat_C_s is not None
 
 
 def coefficients(ship, h_over_d):
-    """(C_s, C_θ) [-] at h/d [-] (array-like; inf allowed: the deepest node's values)."""
+    """The squat coefficients C_s, C_θ at a depth ratio.
+
+    Linear in d/h between the ship's nodes, held at the end values outside them.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship.
+    h_over_d : float or array_like
+        Water depth over draught h/d [-]; inf allowed (the deepest node's values).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        C_s [-] and C_θ [-] of the broadcast shape (zeros for a ship without squat data).
+    """
     if not has_squat(ship):
         z = np.zeros_like(np.asarray(h_over_d, dtype=float))
         return z, z
@@ -51,11 +76,29 @@ def coefficients(ship, h_over_d):
 
 
 def squat(ship, speed, h_over_d) -> dict:
-    """Squat along a run: speed [m/s] (array, ≥ 0), h/d [-] (scalar or array, > 1 or inf).
+    """Squat and dynamic under-keel clearance along a run.
 
-    Returns a dict of arrays: Fh [-], sinkage_m, trim_rad, bow_sinkage_m, stern_sinkage_m,
-    ukc_m (dynamic under-keel clearance [m]; inf in deep water), static_ukc_m, grounded
-    (bool: UKC ≤ 0 or F_h ≥ 1; the lengths are NaN where F_h ≥ 1).
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship (d, L [m], volume [m³], squat coefficients).
+    speed : array_like
+        Speed U [m/s] at each sample, finite and ≥ 0.
+    h_over_d : float or array_like
+        Water depth over draught h/d [-], > 1 or inf, scalar or per sample.
+
+    Returns
+    -------
+    dict
+        Arrays of the speed's shape: Fh [-] (depth Froude number), sinkage_m [m],
+        trim_rad [rad] (bow down > 0), bow_sinkage_m, stern_sinkage_m [m], ukc_m [m]
+        (inf in deep water), static_ukc_m [m], grounded (bool: UKC ≤ 0 or F_h ≥ 1; the
+        lengths are NaN where F_h ≥ 1).
+
+    Raises
+    ------
+    InputError
+        A negative or non-finite speed, or an h/d ≤ 1 or NaN.
     """
     U = np.asarray(speed, dtype=float)
     hd = np.broadcast_to(np.asarray(h_over_d, dtype=float), U.shape)
@@ -87,9 +130,25 @@ def _squat(ship, U, hd) -> dict:
 
 
 def squat_casadi(ship, U, h_over_d):
-    """Symbolic (sinkage s [m], trim θ [rad], bow and stern sinkage [m]) for speed U [m/s]
-    and a finite h/d [-] (casadi SX): C_s, C_θ linear in d/h between the nodes (held
-    outside), Tuck's factor at min(F_h², FH2_MAX). A ship without squat data gives zeros."""
+    """Symbolic squat for one CasADi step at a finite depth.
+
+    C_s, C_θ linear in d/h between the nodes (held outside), Tuck's factor at
+    min(F_h², FH2_MAX); a ship without squat data gives zeros.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship.
+    U : casadi.SX
+        Speed [m/s].
+    h_over_d : float or casadi.SX
+        Water depth over draught h/d [-], finite, > 1.
+
+    Returns
+    -------
+    tuple of casadi.SX
+        (sinkage [m], trim [rad], bow sinkage [m], stern sinkage [m]).
+    """
     import casadi as ca
 
     if not has_squat(ship):
@@ -118,10 +177,29 @@ def squat_casadi(ship, U, h_over_d):
 
 
 def run_summary(ship, speed, h_over_d) -> dict:
-    """Largest sinkage, trim and bow/stern sinkage and the smallest dynamic UKC along a run
-    (speed [m/s] array) at h/d [-]: max_sinkage_m, max_trim_rad, max_bow_sinkage_m,
-    max_stern_sinkage_m, min_ukc_m, min_ukc_over_d, squat_grounded; NaN (UKC: inf) in deep
-    water or for a ship without squat data (no squat then: NaN sinkage, static UKC)."""
+    """Largest squat and smallest dynamic under-keel clearance along a run.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship.
+    speed : array_like
+        Speed along the run [m/s].
+    h_over_d : float
+        Water depth over draught h/d [-], > 1 or inf.
+
+    Returns
+    -------
+    dict
+        max_sinkage_m [m], max_trim_rad [rad], max_bow_sinkage_m, max_stern_sinkage_m [m],
+        min_ukc_m [m], min_ukc_over_d [-], squat_grounded (bool); NaN sinkage and inf UKC
+        in deep water, NaN sinkage (static UKC) for a ship without squat data.
+
+    Raises
+    ------
+    InputError
+        h/d ≤ 1 or NaN, or a negative or non-finite speed.
+    """
     return _run_summary(ship, speed, check_range("h_over_d", h_over_d, 1.0, None, lo_open=True, allow_inf=True))
 
 

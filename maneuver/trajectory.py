@@ -14,7 +14,15 @@ import numpy as np
 
 
 class Variable:
-    """One variable of a Trajectory: ``values`` (numpy array over time) and ``attrs``."""
+    """One variable of a Trajectory: ``values`` (numpy array over time) and ``attrs``.
+
+    Parameters
+    ----------
+    values : array_like
+        The samples (units in ``attrs["units"]``).
+    attrs : dict
+        Metadata (units, long_name).
+    """
 
     __slots__ = ("values", "attrs")
 
@@ -30,8 +38,19 @@ class Variable:
 
 
 class Trajectory:
-    """Variables over the coordinate ``time`` [s], each (dims, values, attrs) as for
-    xarray, and the run's ``attrs``."""
+    """Variables over the coordinate ``time`` [s] and the run's ``attrs``, as numpy arrays.
+
+    Parameters
+    ----------
+    data : dict
+        name -> (dims, values, attrs), as for an xarray.Dataset.
+    times : array_like
+        Sample times [s].
+    time_attrs : dict
+        Metadata of ``time``.
+    attrs : dict
+        The run's attributes (ship, h_over_d, k factors, settings).
+    """
 
     def __init__(self, data: dict, times, time_attrs: dict, attrs: dict):
         self._data = {name: Variable(values, meta) for name, (_, values, meta) in data.items()}
@@ -46,10 +65,16 @@ class Trajectory:
 
     @property
     def data_vars(self):
+        """Names of the variables other than ``time``."""
         return [k for k in self._data if k != "time"]
 
     def to_dataset(self):
-        """The labelled xarray.Dataset of this run."""
+        """The labelled xarray.Dataset of this run (imports xarray).
+
+        Returns
+        -------
+        xarray.Dataset
+        """
         import xarray as xr
 
         data = {k: ("time", v.values, v.attrs) for k, v in self._data.items() if k != "time"}

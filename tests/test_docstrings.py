@@ -69,6 +69,21 @@ DOCUMENTED_MODULES = (
     "shallowmass.mesh.bodies",
     "shallowmass.mesh._pipeline",
     "shallowmass.errors",
+    "maneuver.model",
+    "maneuver.maneuvers",
+    "maneuver.simulate",
+    "maneuver.squat",
+    "maneuver.params",
+    "maneuver.scenarios",
+    "maneuver.depth",
+    "maneuver.inertia",
+    "maneuver.fncache",
+    "maneuver.shallow",
+    "maneuver.shallow.taimuri2020",
+    "maneuver.shallow.kijima1990",
+    "maneuver.shallow.ankudinov",
+    "maneuver.trajectory",
+    "maneuver.cli",
 )
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]

@@ -45,12 +45,32 @@ SETS = {m.NAME: m for m in (taimuri2020, kijima1990, ankudinov)}
 
 
 def set_names() -> tuple[str, ...]:
-    """Names of the correction sets, the default first."""
+    """Names of the correction sets, the default first.
+
+    Returns
+    -------
+    tuple of str
+    """
     return tuple(sorted(SETS, key=lambda n: (n != DEFAULT_SET, n)))
 
 
 def check_set(name) -> str:
-    """Normalise a set name: None/False/"none" -> "none"; else one of :func:`set_names`."""
+    """Normalise a set name: None, False or "none" -> "none"; else one of :func:`set_names`.
+
+    Parameters
+    ----------
+    name : str, None or False
+        The set name.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    InputError
+        An unknown name.
+    """
     if name is None or name is False or name == NONE:
         return NONE
     if name not in SETS:
@@ -59,13 +79,51 @@ def check_set(name) -> str:
 
 
 def module(name):
-    """The module of set ``name`` (NAME, TITLE, CITATION, SOURCE_NOTE, H_OVER_D_MIN,
-    IDEAL_FLUID_OVERLAP, factors(ship, s))."""
+    """The module of a correction set.
+
+    Parameters
+    ----------
+    name : str
+        Set name (:func:`set_names`).
+
+    Returns
+    -------
+    module
+        With NAME, TITLE, CITATION, SOURCE_NOTE, H_OVER_D_MIN, IDEAL_FLUID_OVERLAP and
+        factors(ship, s).
+
+    Raises
+    ------
+    InputError
+        An unknown name (or "none").
+    """
     return SETS[check_set(name)]
 
 
 def published_factors(name, ship, s) -> dict:
-    """All ratios of set ``name`` at s = d/h [-] as published (casadi SX/DM or float s)."""
+    """All ratios of a set at s = d/h as published.
+
+    Parameters
+    ----------
+    name : str
+        Set name ("none": no ratios).
+    ship : maneuver.params.Ship
+        The ship (its deep-water data and form).
+    s : float, casadi.SX or casadi.DM
+        Draught over water depth d/h [-], 0 = deep water.
+
+    Returns
+    -------
+    dict
+        Key (:data:`KEYS`) -> ratio [-], of the type of ``s``.
+
+    Raises
+    ------
+    InputError
+        An unknown set name.
+    RuntimeError
+        A set module returning unknown keys (a programming error).
+    """
     name = check_set(name)
     if name == NONE:
         return {}
@@ -77,8 +135,25 @@ def published_factors(name, ship, s) -> dict:
 
 
 def applied_factors(name, ship, s) -> dict:
-    """The ratios the model applies: :func:`published_factors` without the keys in the set's
-    ``IDEAL_FLUID_OVERLAP`` (their depth dependence comes from the BEM added masses)."""
+    """The ratios the model applies: :func:`published_factors` without the overlap keys.
+
+    The keys in the set's ``IDEAL_FLUID_OVERLAP`` get their depth dependence from the BEM
+    added masses instead (module docstring).
+
+    Parameters
+    ----------
+    name : str
+        Set name.
+    ship : maneuver.params.Ship
+        The ship.
+    s : float, casadi.SX or casadi.DM
+        Draught over water depth d/h [-].
+
+    Returns
+    -------
+    dict
+        Key -> ratio [-].
+    """
     name = check_set(name)
     if name == NONE:
         return {}
@@ -87,13 +162,24 @@ def applied_factors(name, ship, s) -> dict:
 
 
 def h_over_d_min(name) -> float:
-    """Smallest h/d [-] of the data behind set ``name`` (1.0 for "none")."""
+    """Smallest h/d of the data behind a set (1.0 for "none").
+
+    Parameters
+    ----------
+    name : str
+        Set name.
+
+    Returns
+    -------
+    float
+        h/d [-].
+    """
     name = check_set(name)
     return 1.0 if name == NONE else float(SETS[name].H_OVER_D_MIN)
 
 
 def check_h_over_d(name, h_over_d, *, extrapolate=False) -> float:
-    """Check a depth ratio for set ``name``.
+    """Check a depth ratio for a correction set.
 
     Parameters
     ----------
@@ -108,7 +194,7 @@ def check_h_over_d(name, h_over_d, *, extrapolate=False) -> float:
     Returns
     -------
     float
-        ``float(h_over_d)``.
+        ``float(h_over_d)`` [-].
 
     Raises
     ------
@@ -121,8 +207,24 @@ def check_h_over_d(name, h_over_d, *, extrapolate=False) -> float:
 
 
 def check_limit(name, h_over_d: float, *, extrapolate=False) -> None:
-    """:func:`check_h_over_d` for an h/d [-] already known to be > 1 or inf (the model's
-    entry points check that once, maneuver.depth); raises InputError below the set's limit."""
+    """:func:`check_h_over_d` for an h/d already known to be > 1 or inf.
+
+    The model's entry points check that once (maneuver.depth).
+
+    Parameters
+    ----------
+    name : str
+        Set name.
+    h_over_d : float
+        Water depth over draught h/d [-], > 1 or inf.
+    extrapolate : bool
+        No limit (the formulas are continued).
+
+    Raises
+    ------
+    InputError
+        h/d below the set's limit without ``extrapolate``.
+    """
     name = check_set(name)
     lim = h_over_d_min(name)
     if not extrapolate and not math.isinf(h_over_d) and h_over_d < lim:
@@ -133,7 +235,27 @@ def check_limit(name, h_over_d: float, *, extrapolate=False) -> None:
 
 
 def check_depth(name, h_over_d, *, extrapolate=False) -> float:
-    """Deprecated name of :func:`check_h_over_d` (it checks a ratio, not a depth in metres)."""
+    """Deprecated name of :func:`check_h_over_d` (it checks a ratio, not a depth in metres).
+
+    Parameters
+    ----------
+    name : str or None
+        Set name.
+    h_over_d : float
+        Water depth over draught h/d [-].
+    extrapolate : bool
+        As :func:`check_h_over_d`.
+
+    Returns
+    -------
+    float
+        ``float(h_over_d)`` [-].
+
+    Warns
+    -----
+    DeprecationWarning
+        Always.
+    """
     import warnings
 
     warnings.warn("maneuver.shallow.check_depth is deprecated; use check_h_over_d (same arguments)",
@@ -142,8 +264,32 @@ def check_depth(name, h_over_d, *, extrapolate=False) -> float:
 
 
 def factors_numeric(ship, h_over_d, name, *, applied=True, extrapolate=True) -> dict:
-    """Ratios of set ``name`` at h/d [-] as floats (inf: all exactly 1.0); every key of
-    ``KEYS`` is present. ``applied=False`` gives the published ratios incl. the overlap."""
+    """Ratios of a set at a depth ratio, as floats; every key of :data:`KEYS` is present.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship.
+    h_over_d : float
+        Water depth over draught h/d [-] (inf: all exactly 1.0).
+    name : str
+        Set name.
+    applied : bool
+        True: :func:`applied_factors` (factor 1 on the overlap keys); False: the published
+        ratios including the overlap.
+    extrapolate : bool
+        Allow h/d below the set's limit.
+
+    Returns
+    -------
+    dict
+        Key -> ratio [-].
+
+    Raises
+    ------
+    InputError
+        As :func:`check_h_over_d`.
+    """
     import casadi as ca
 
     h = check_h_over_d(name, h_over_d, extrapolate=extrapolate)

@@ -31,7 +31,20 @@ IDEAL_FLUID_OVERLAP = {
 
 
 def factors(ship, s) -> dict:
-    """Published ratios at s = d/h [-] (casadi SX/DM or float); 1 at s = 0."""
+    """Published ratios at s = d/h (casadi SX/DM or float); 1 at s = 0.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship (its form ratios).
+    s : float, casadi.SX or casadi.DM
+        Draught over water depth d/h [-], 0 = deep water.
+
+    Returns
+    -------
+    dict
+        Key (maneuver.shallow.KEYS) -> ratio [-].
+    """
     f = ankudinov_f(ship, s)
     return {
         "Y_v": f["f_yv"], "Y_r": f["f_yr"], "N_v": f["f_nv"], "N_r": f["f_nr"],

@@ -34,7 +34,18 @@ IDEAL_FLUID_OVERLAP = {
 
 
 def exponents(ship) -> dict:
-    """Exponents n of (K1) for Y_v', N_v', N_r' and the (K4) coefficients A1..A3 [-]."""
+    """Exponents n of (K1) for Y_v', N_v', N_r' and the (K4) coefficients A1..A3.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship.
+
+    Returns
+    -------
+    dict
+        Name -> value [-].
+    """
     c = ship.C_b * ship.B / ship.d
     k = 2.0 * ship.d / ship.L
     return {
@@ -48,7 +59,20 @@ def exponents(ship) -> dict:
 
 
 def factors(ship, s) -> dict:
-    """Published ratios (K1)-(K4) at s = d/h [-] (casadi SX/DM or float); 1 at s = 0."""
+    """Published ratios (K1)-(K4) at s = d/h (casadi SX/DM or float); 1 at s = 0.
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship (its form ratios).
+    s : float, casadi.SX or casadi.DM
+        Draught over water depth d/h [-], 0 = deep water.
+
+    Returns
+    -------
+    dict
+        Key (maneuver.shallow.KEYS) -> ratio [-].
+    """
     e = exponents(ship)
 
     def f(n):

@@ -59,7 +59,20 @@ IDEAL_FLUID_OVERLAP = {
 
 
 def ankudinov_k(ship, s):
-    """Ankudinov's K0, K1, K2 [-] at s = d/h [-] (q = s/(1 - s) = 1/(h/d - 1))."""
+    """Ankudinov's K0, K1, K2 at s = d/h (q = s/(1 - s) = 1/(h/d - 1)).
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship (its form ratios).
+    s : float, casadi.SX or casadi.DM
+        Draught over water depth d/h [-], 0 = deep water.
+
+    Returns
+    -------
+    tuple
+        (K0, K1, K2) [-].
+    """
     q = s / (1.0 - s)
     K0 = 1.0 + 0.0775 * q**2 - 0.011 * q**3 + 0.000068 * q**5
     K1 = -0.0643 * q + 0.0724 * q**2 - 0.0113 * q**3 + 0.0000767 * q**5
@@ -69,7 +82,20 @@ def ankudinov_k(ship, s):
 
 
 def ankudinov_f(ship, s) -> dict:
-    """Ankudinov's f_yv, f_yr, f_nv, f_nr, g_nr [-] at s = d/h (1 at s = 0)."""
+    """Ankudinov's f_yv, f_yr, f_nv, f_nr, g_nr at s = d/h (1 at s = 0).
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship (its form ratios).
+    s : float, casadi.SX or casadi.DM
+        Draught over water depth d/h [-], 0 = deep water.
+
+    Returns
+    -------
+    dict
+        Name -> factor [-].
+    """
     K0, K1, K2 = ankudinov_k(ship, s)
     b = ship.C_b * ship.B * (1.0 + ship.B / ship.L) ** 2 / ship.d
     f_nr = K0 + 0.5 * K1 * b + K2 * b * b / 3.0
@@ -96,12 +122,36 @@ def _c_tp(ship, s):
 
 
 def gamma_switch(ship) -> float:
-    """s = d/h [-] where the gamma_R regression switches (0.581 - 0.332 d/B)."""
+    """The d/h where the gamma_R regression switches (0.581 - 0.332 d/B).
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship.
+
+    Returns
+    -------
+    float
+        d/h [-].
+    """
     return 0.581 - 0.332 * ship.d / ship.B
 
 
 def factors(ship, s) -> dict:
-    """Published ratios of the set at s = d/h [-] (casadi SX/DM)."""
+    """Published ratios of the set at s = d/h (casadi SX/DM).
+
+    Parameters
+    ----------
+    ship : maneuver.params.Ship
+        The ship (its form ratios).
+    s : float, casadi.SX or casadi.DM
+        Draught over water depth d/h [-], 0 = deep water.
+
+    Returns
+    -------
+    dict
+        Key (maneuver.shallow.KEYS) -> ratio [-].
+    """
     f = ankudinov_f(ship, s)
     c = ship.C_b * ship.B / ship.d
     cdb = ship.C_b * ship.d / ship.B
