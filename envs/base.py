@@ -14,6 +14,8 @@ A task's environment pair subclasses these two and calls the task's functions
 """
 from __future__ import annotations
 
+import math
+
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
@@ -84,16 +86,20 @@ class _Stepping(RebindOnUnpickle):
         RuntimeError
             The model returned a non-finite state (a bug).
         """
-        core, u = self.core, self._u.T  # command components (a view of the buffer)
+        core, u = self.core, self._u
+        if u.ndim == 2:
+            u = u.T  # command components of the batch (a view of the buffer)
         u[DELTA_CMD] = a[0] * core.delta_max
         if self.propeller_control:
             u[N_CMD] = core.n0 * (1.0 + 0.5 * a[1])
         self._eval()
-        xn = self._xn
-        if not np.isfinite(xn).all():
-            raise RuntimeError(f"the maneuver model returned a non-finite state {xn.tolist()}; "
+        self._x[...] = self._xn
+
+    def _refuse_non_finite(self, finite):
+        """Raise when the model's new state is not finite (``finite`` False)."""
+        if not finite:
+            raise RuntimeError(f"the maneuver model returned a non-finite state {self._x.tolist()}; "
                                f"this is a bug, please report it")
-        self._x[...] = xn
 
 
 def action_space(propeller_control):
@@ -190,6 +196,8 @@ class ShipEnv(_Stepping, gym.Env):
             Before the first ``reset()``, or after the episode terminated.
         InputError
             A malformed or out-of-range action.
+        RuntimeError
+            The model returned a non-finite state (a bug).
         """
         if not self._started:
             raise StepBeforeReset(FIRST_RESET)
@@ -200,8 +208,10 @@ class ShipEnv(_Stepping, gym.Env):
         a = read_actions(action, self.action_space.shape, as_list=True)
         x_before = self._x.tolist()
         self._advance(a)
+        x = self._x.tolist()
+        self._refuse_non_finite(math.isfinite(sum(x)))
         self.time += self.core.dt
-        obs, reward, terminated, info = self._task_step(x_before, self._x.tolist(), a)
+        obs, reward, terminated, info = self._task_step(x_before, x, a)
         self._ended = terminated
         self._a_prev = a
         if self.render_mode:
@@ -209,6 +219,14 @@ class ShipEnv(_Stepping, gym.Env):
             if self.render_mode == "human":
                 self.render()
         return obs, reward, terminated, False, info
+
+    def _observe(self, components):
+        """The float32 observation of one ship's components, clipped to the space's bounds."""
+        bounds = self.__dict__.get("_obs_bounds")
+        if bounds is None:
+            space = self.observation_space
+            bounds = self._obs_bounds = (space.low.tolist(), space.high.tolist())
+        return observation_array(components, *bounds)
 
     def _model_info(self, info):
         """``info`` of one ship: the task's entries (Python scalars), the model names, the time."""
@@ -330,11 +348,14 @@ class BatchedShipEnv(_Stepping, VectorEnv):
         ------
         InputError
             Malformed or out-of-range actions.
+        RuntimeError
+            The model returned a non-finite state (a bug).
         """
         a = read_actions(actions, self.action_space.shape, "actions")
         reset_mask = self._needs_reset.copy()
         x_before = self._x.T.copy()
         self._advance(a.T)
+        self._refuse_non_finite(np.isfinite(self._x).all())
         reward, terminated = self._task_step(x_before, self._x.T, a.T)
         reward, terminated, truncated = self._finish(reward, terminated, a, reset_mask)
         return self._obs(), reward, terminated, truncated, self._info()

@@ -436,19 +436,21 @@ def random_channel_vectors(rng, m, *, ship_length, beam, draft, min_h_over_d=1.3
     m = int(check_range("m", m, 0, None))
     u = rng.random((m, 20))
     length = n_len * L
+    # the columns of u are random_channel's 20 draws in its order; each group of rows
+    # (bends, stretches, shoals) is taken at once by fancy indexing
     width = (5.0 + 2.0 * u[:, 0]) * B
-    A = np.stack([(-0.6 + 1.2 * u[:, 1 + 3 * j]) * L for j in range(2)], 1)
-    lam = np.stack([(12.0 + 6.0 * u[:, 2 + 3 * j]) * L for j in range(2)], 1)
-    ph = np.stack([2.0 * math.pi * u[:, 3 + 3 * j] for j in range(2)], 1)
+    A = (-0.6 + 1.2 * u[:, [1, 4]]) * L
+    lam = (12.0 + 6.0 * u[:, [2, 5]]) * L
+    ph = 2.0 * math.pi * u[:, [3, 6]]
     mid = 0.5 * (hmin + hmax)
     depth = (mid + (hmax - mid) * u[:, 7]) * d
-    xs = np.stack([(0.25 + 0.4 * i + 0.15 * u[:, 8 + 3 * i]) * length for i in range(2)], 1)
-    floor = np.stack([(hmin + (mid - hmin) * u[:, 9 + 3 * i]) * d for i in range(2)], 1)
-    ls = np.stack([(1.0 + u[:, 10 + 3 * i]) * L for i in range(2)], 1)
+    xs = (0.25 + 0.4 * np.arange(2.0) + 0.15 * u[:, [8, 11]]) * length
+    floor = (hmin + (mid - hmin) * u[:, [9, 12]]) * d
+    ls = (1.0 + u[:, [10, 13]]) * L
     rise_s = np.maximum(depth[:, None] - floor, 0.0)
     bank = 0.9 * d
-    xk = np.stack([(0.15 + 0.7 * u[:, 14 + 2 * k]) * length for k in range(3)], 1)
-    side = np.where(np.stack([u[:, 15 + 2 * k] for k in range(3)], 1) < 0.5, 1.0, -1.0)
+    xk = (0.15 + 0.7 * u[:, [14, 16, 18]]) * length
+    side = np.where(u[:, [15, 17, 19]] < 0.5, 1.0, -1.0)
     kk = 2.0 * math.pi / lam
     arg = kk[:, None, :] * xk[:, :, None] + ph[:, None, :]  # (m, shoal, bend)
     yc = np.sum(A[:, None, :] * np.sin(arg), axis=2)
@@ -459,10 +461,12 @@ def random_channel_vectors(rng, m, *, ship_length, beam, draft, min_h_over_d=1.3
     rise_k = np.maximum(bank + 0.5 * (hc - bank) - 0.8 * d, 0.0)
     out = np.empty((m, vector_size((2, 2, 3))))
     out[:, 0], out[:, 1], out[:, 2], out[:, 3], out[:, 4] = length, width, 0.1 * width, depth, bank
-    out[:, 5:11] = np.stack([A, lam, ph], 2).reshape(m, 6)
-    out[:, 11:17] = np.stack([xs, ls, rise_s], 2).reshape(m, 6)
-    out[:, 17:29] = np.stack([xk - off * np.sin(theta), yc + off * np.cos(theta),
-                              np.broadcast_to(0.25 * width[:, None], (m, 3)), rise_k], 2).reshape(m, 12)
+    out[:, 5:11:3], out[:, 6:11:3], out[:, 7:11:3] = A, lam, ph  # bends (A, λ, φ)
+    out[:, 11:17:3], out[:, 12:17:3], out[:, 13:17:3] = xs, ls, rise_s  # stretches (x, ℓ, rise)
+    out[:, 17::4] = xk - off * np.sin(theta)  # shoals (x, y, radius, rise)
+    out[:, 18::4] = yc + off * np.cos(theta)
+    out[:, 19::4] = (0.25 * width)[:, None]
+    out[:, 20::4] = rise_k
     return out
 
 

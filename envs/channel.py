@@ -158,7 +158,7 @@ class ChannelTransitEnv(ShipEnv):
         self.observation_space = spaces.Box(channel_task.OBS_LOW, channel_task.OBS_HIGH, dtype=np.float32)
         self._a_prev = [0.0] * self.action_space.shape[0]
         self._track = []
-        self.bathymetry = None
+        self._bathymetry = None
         self._layout = []
         self._event = channel_task.NO_EVENT
         self.time = 0.0
@@ -179,16 +179,25 @@ class ChannelTransitEnv(ShipEnv):
     def _task_reset(self, options):
         check_options(options, ())
         P, x = channel_task.draw_episodes(self.np_random, 1, self.core, self.task)
-        self._use_bathymetry(ChannelBathymetry.from_vector(P[0], channel_task.STRUCTURE))
+        self._P[:] = P[0]
+        self._layout = P[0].tolist()  # its components as floats (the task's functions)
+        self._bathymetry = None  # built from the layout when asked for
         self._x[:] = x[0]
         self._event = channel_task.NO_EVENT
         self._evaluate_geometry()
+
+    @property
+    def bathymetry(self):
+        """This episode's channel (:class:`envs.bathymetry.ChannelBathymetry`; None before reset)."""
+        if self._bathymetry is None and self._layout:
+            self._bathymetry = ChannelBathymetry.from_vector(self._P, channel_task.STRUCTURE)
+        return self._bathymetry
 
     def _use_bathymetry(self, b):
         """Put channel ``b`` (:class:`envs.bathymetry.ChannelBathymetry`) under the ship."""
         if b.structure != channel_task.STRUCTURE:
             raise RuntimeError(f"channel structure {b.structure} != {channel_task.STRUCTURE}")
-        self.bathymetry = b
+        self._bathymetry = b
         self._P[:] = b.to_vector()
         self._layout = self._P.tolist()  # its components as floats (the task's functions)
 
@@ -215,8 +224,7 @@ class ChannelTransitEnv(ShipEnv):
     def _obs(self, x=None, g=None):
         x = self._x.tolist() if x is None else x
         g = self._g.tolist() if g is None else g
-        return observation_array(channel_task.observation(self.core, x, g, self._layout),
-                                 channel_task.OBS_LOW, channel_task.OBS_HIGH)
+        return self._observe(channel_task.observation(self.core, x, g, self._layout))
 
     def _info(self, g=None):
         g = self._g.tolist() if g is None else g

@@ -186,7 +186,7 @@ class HeadingControlEnv(ShipEnv):
         return observation_array(self._components(x), heading_task.OBS_LOW, heading_task.OBS_HIGH, clip=False)
 
     def _obs(self, x=None):
-        return observation_array(self._components(x), heading_task.OBS_LOW, heading_task.OBS_HIGH)
+        return self._observe(self._components(x))
 
     def _components(self, x):
         x = self._x.tolist() if x is None else x

@@ -11,7 +11,10 @@ to round-off (tested).
 Observation, reward, termination and the episode draws are the task's one definition
 (:mod:`envs.tasks.heading`, :mod:`envs.tasks.channel`), the same functions the single
 environments call; a batch of one with seed s gives the single environment's episodes
-with seed s, step for step (tested to equality).
+with seed s, step for step (tested to equality). (For that the batched HeadingControl
+draws d/h only for finite-depth episodes, as the single one always has: same
+distribution, but other per-seed episodes than before for num_envs > 1 when deep water
+is drawn.)
 
 Differences from wrapping the single environment in ``SyncVectorEnv`` (which also works):
 - one random generator for the whole batch (``reset(seed=s)`` seeds it; per-episode
