@@ -1,10 +1,9 @@
 """:class:`KTable`, the user's view of a k table, and :func:`load_table`.
 
 A thin read-only class over the table modules: the Dataset layout and its checks
-(:mod:`~shallowmass.tables.format`), files (:mod:`~shallowmass.tables.io`) and
-interpolation (:mod:`~shallowmass.tables.interpolation`). What is here is the
-lookup's contract: input checks, refusals with their messages, and the assembly of
-depth columns and L/B, B/d weights.
+(:mod:`~shallowmass.tables.format`), files (:mod:`~shallowmass.tables.io`), the lookup
+(:mod:`~shallowmass.tables.lookup`: checks, refusals, numpy / one point / CasADi) and
+the interpolation it uses (:mod:`~shallowmass.tables.interpolation`).
 
 Importable without shallowmass.bem / shallowmass.green / numba: the manoeuvring model
 reads tables through it.
@@ -17,12 +16,10 @@ import pathlib
 import numpy as np
 import xarray as xr
 
-from .. import LIMITS
 from ..errors import InputError
-from . import io
-from .format import cell_undefined, check_limit, normalize_pair, validate
-from .interpolation import (H_SCHEMES, DepthColumn, abscissa_of_d_over_h, bilinear, bilinear_scalar, casadi_hermite,
-                            corner_weights, depth_abscissa, linear_weights, scalar_weight)
+from . import io, lookup
+from .format import check_limit, normalize_pair, validate
+from .interpolation import H_SCHEMES
 
 
 def load_table(path=None) -> "KTable":
@@ -82,7 +79,6 @@ class KTable:
         self.B_over_d = np.asarray(dataset["B_over_d"].values, dtype=float)
         self.h_over_d = np.asarray(dataset["h_over_d"].values, dtype=float)
         self.pairs = tuple(str(p) for p in dataset["pair"].values)
-        self._LB_list, self._Bd_list = self.L_over_B.tolist(), self.B_over_d.tolist()
 
     # ---- description
     @property
@@ -100,23 +96,64 @@ class KTable:
                 f"B_over_d={self.B_over_d.tolist()}, h_over_d={self.h_over_d.tolist()})")
 
     def with_scheme(self, h_scheme: str) -> "KTable":
-        """The same data with another depth interpolation scheme (one of H_SCHEMES)."""
+        """The same data with another depth interpolation scheme.
+
+        Parameters
+        ----------
+        h_scheme : str
+            One of H_SCHEMES.
+
+        Returns
+        -------
+        KTable
+        """
         return KTable(self._ds, h_scheme=h_scheme)
 
     def defined(self, limit: str, mode) -> bool:
-        """True if the table holds a value of k_``mode`` at ``limit`` ("zero"/"infinite")."""
+        """Whether the table holds a value of k_``mode`` at ``limit``.
+
+        Parameters
+        ----------
+        limit : str
+            "zero" (K = 0) or "infinite" (K = inf).
+        mode : str, int or (int, int)
+            Mode pair, e.g. "22".
+
+        Returns
+        -------
+        bool
+        """
         pair = normalize_pair(mode)
         if pair not in self.pairs:
             return False
         return bool(np.any(np.isfinite(self._ds["k"].sel(limit=check_limit(limit), pair=pair).values)))
 
     def h_range(self, limit, mode):
-        """(h_min, inf): the depth/draft range [-] where k of (limit, mode) is tabulated."""
+        """The depth range where k of (limit, mode) is tabulated.
+
+        Parameters
+        ----------
+        limit, mode : as :meth:`defined`.
+
+        Returns
+        -------
+        (float, float)
+            (h_min, inf) [-] in h/d.
+        """
         return (self._column(limit, mode).h_min, math.inf)
 
     def undefined_cells(self, limit, mode):
-        """[(L_over_B, B_over_d, h_over_d, reason)] of the cells of a defined entry that
-        have no value (marked in the file's cell_reason); a lookup next to one raises."""
+        """The cells of a defined entry that have no value (marked in ``cell_reason``).
+
+        Parameters
+        ----------
+        limit, mode : as :meth:`defined`.
+
+        Returns
+        -------
+        list of tuple
+            (L_over_B [-], B_over_d [-], h_over_d [-], reason); a lookup next to one raises.
+        """
         col = self._column(limit, mode)
         return [(float(self.L_over_B[a]), float(self.B_over_d[b]), float(col.h_nodes[h]),
                  "" if col.reasons is None else str(col.reasons[a, b, h]))
@@ -125,41 +162,71 @@ class KTable:
     # ---- files
     @classmethod
     def from_paper_csv(cls, path=None, *, creation_command: str = "") -> "KTable":
-        """Table of the transcribed Fig. 10 charts of Kan & Haraguchi (1984)
-        (:func:`shallowmass.tables.io.paper_dataset`; ``path`` None: the shipped copy)."""
+        """Table of the transcribed Fig. 10 charts of Kan & Haraguchi (1984).
+
+        Parameters
+        ----------
+        path : str or path-like, optional
+            The transcription; None: the copy shipped in shallowmass/data.
+        creation_command : str
+            Recorded in the table's attributes.
+
+        Returns
+        -------
+        KTable
+            No error estimates (NaN); panels 576 (the paper's M = 12 x N = 24 per half).
+        """
         return cls(io.paper_dataset(path, creation_command=creation_command))
 
     def save(self, path, *, csv=None) -> pathlib.Path:
-        """Write the table as netCDF-4 atomically, and its CSV to ``csv`` if given
-        (:func:`shallowmass.tables.io.write_dataset`). Raises TableError, writing
-        nothing, if the Dataset was edited into an impossible table."""
+        """Write the table as netCDF-4 atomically, and its CSV if asked.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The netCDF file.
+        csv : str or path-like, optional
+            The CSV (its ``table_sha256`` column ties it to the netCDF).
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``.
+
+        Raises
+        ------
+        TableError
+            If the Dataset was edited into an impossible table (nothing is written).
+        """
         return io.write_dataset(self._ds, path, csv=csv)
 
     def csv_rows(self):
-        """Rows (dicts) of the CSV in the transcription's order (:func:`~shallowmass.tables.io.csv_rows`)."""
+        """The CSV rows in the transcription's order (:func:`shallowmass.tables.io.csv_rows`).
+
+        Returns
+        -------
+        list of dict
+        """
         return io.csv_rows(self._ds)
 
     def to_csv(self, path=None) -> str:
-        """CSV text (with ``table_sha256``); written atomically to ``path`` when given."""
+        """The CSV text (with ``table_sha256``), written atomically to ``path`` if given.
+
+        Parameters
+        ----------
+        path : str or path-like, optional
+
+        Returns
+        -------
+        str
+        """
         return io.csv_text(self._ds) if path is None else io.write_csv(self._ds, path)
 
     # ---- interpolation
-    def _column(self, limit, mode) -> DepthColumn:
-        limit = check_limit(limit)
-        pair = normalize_pair(mode)
-        if pair not in self.pairs:
-            raise InputError(f"mode = {pair!r} is not in this table; it has {list(self.pairs)}")
-        key = (limit, pair)
+    def _column(self, limit, mode):
+        key = (check_limit(limit), normalize_pair(mode))
         if key not in self._columns:
-            ds = self._ds
-            il, ip = LIMITS.index(limit), self.pairs.index(pair)
-            k = np.array(ds["k"].values[il, ip], dtype=float)  # (LB, Bd, h)
-            k[cell_undefined(ds)[il, ip]] = np.nan
-            if not np.any(np.isfinite(k)):
-                why = str(ds["reason"].values[il, ip]) or "no finite values in the table"
-                raise InputError(f"k{pair} at limit {limit!r} is not defined by this table: {why}")
-            reasons = np.asarray(ds["cell_reason"].values[il, ip], dtype=str) if "cell_reason" in ds else None
-            self._columns[key] = DepthColumn(k, self.h_over_d, self.h_scheme, reasons=reasons)
+            self._columns[key] = lookup.depth_column(self, *key)
         return self._columns[key]
 
     def k(self, limit, mode, L_over_B, B_over_d, h_over_d, *, extrapolate=False):
@@ -186,7 +253,7 @@ class KTable:
         Returns
         -------
         float or ndarray
-            A float for scalar input, else an array of the broadcast shape.
+            k [-]: a float for scalar input, else an array of the broadcast shape.
 
         Raises
         ------
@@ -197,67 +264,9 @@ class KTable:
         """
         col = self._column(limit, mode)
         if all(isinstance(v, (int, float, np.floating, np.integer)) for v in (L_over_B, B_over_d, h_over_d)):
-            return self._k_scalar(col, mode, limit, float(L_over_B), float(B_over_d), float(h_over_d), extrapolate)
-        LB, Bd, hd = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (L_over_B, B_over_d, h_over_d)))
-        shape = LB.shape
-        scalar = LB.ndim == 0
-        LB, Bd, hd = (np.atleast_1d(v).ravel() for v in (LB, Bd, hd))
-        for name, v in (("L_over_B", LB), ("B_over_d", Bd), ("h_over_d", hd)):
-            if np.any(np.isnan(v)):
-                raise InputError(f"{name} contains NaN; expected numbers")
-        if np.any(np.isinf(LB)) or np.any(np.isinf(Bd)):
-            raise InputError("L_over_B and B_over_d must be finite")
-        if np.any(hd <= 0):
-            raise InputError(f"h_over_d = {hd[hd <= 0][0]:g} must be positive (and >= {col.h_min:g} in this table)")
-        if not extrapolate and np.any(hd < col.h_min):
-            raise InputError(f"h_over_d = {hd[hd < col.h_min][0]:g} is outside the table range [{col.h_min:g}, inf] "
-                             f"for k{normalize_pair(mode)} at limit {limit!r}; pass extrapolate=True for a linear extrapolation")
-        ia, ta = linear_weights(LB, self.L_over_B, "L_over_B", extrapolate)
-        ib, tb = linear_weights(Bd, self.B_over_d, "B_over_d", extrapolate)
-        out = bilinear(col.values(depth_abscissa(hd, col.scheme)), ia, ta, ib, tb)
-        bad = ~np.isfinite(out)
-        if np.any(bad):
-            q0 = int(np.flatnonzero(bad)[0])
-            self._refuse_undefined(col, limit, mode, LB[q0], Bd[q0], hd[q0], ia[q0], ta[q0], ib[q0], tb[q0])
-        _refuse_nonpositive(out, mode, limit, LB, Bd, hd)
-        out = out.reshape(shape)
-        return float(out) if scalar else out
-
-    def _k_scalar(self, col, mode, limit, lb, bd, hd, extrapolate):
-        """KTable.k for one point: the same checks and arithmetic in plain Python."""
-        for name, v in (("L_over_B", lb), ("B_over_d", bd), ("h_over_d", hd)):
-            if math.isnan(v):
-                raise InputError(f"{name} is NaN; expected a number")
-        if hd <= 0 or (not extrapolate and hd < col.h_min):
-            raise InputError(f"h_over_d = {hd:g} is outside the table range [{col.h_min:g}, inf] for "
-                             f"k{normalize_pair(mode)} at limit {limit!r}; pass extrapolate=True for a linear extrapolation")
-        ia, ta = scalar_weight(lb, self._LB_list, "L_over_B", extrapolate)
-        ib, tb = scalar_weight(bd, self._Bd_list, "B_over_d", extrapolate)
-        xq = depth_abscissa(hd, col.scheme)
-        out = bilinear_scalar(lambda a, b: col.scalar(xq, a, b), ia, ta, ib, tb,
-                              len(self._LB_list), len(self._Bd_list))
-        if not math.isfinite(out):
-            self._refuse_undefined(col, limit, mode, lb, bd, hd, ia, ta, ib, tb)
-        if out <= 0.0:
-            _refuse_nonpositive(np.array([out]), mode, limit, [lb], [bd], [hd])
-        return out
-
-    def _refuse_undefined(self, col, limit, mode, lb, bd, hd, ia, ta, ib, tb):
-        nL, nB = self.L_over_B.size, self.B_over_d.size
-        ias = [int(ia)] + ([min(int(ia) + 1, nL - 1)] if ta != 0.0 else [])
-        ibs = [int(ib)] + ([min(int(ib) + 1, nB - 1)] if tb != 0.0 else [])
-        near = col.cells_near(ias, ibs, float(hd)) or \
-            [tuple(int(v) for v in c) for c in np.argwhere(col.undefined)][:1]
-        raise InputError(f"k{normalize_pair(mode)} at limit {limit!r}, L/B = {lb:g}, B/d = {bd:g}, h/d = {hd:g} "
-                         f"needs table cells that have no value: {self._cells_text(col, near)}. The table does "
-                         f"not interpolate across an undefined cell; query away from it (KTable.undefined_cells "
-                         f"lists them) or regenerate the table")
-
-    def _cells_text(self, col, cells):
-        return "; ".join(
-            f"(L/B {self.L_over_B[a]:g}, B/d {self.B_over_d[b]:g}, h/d {col.h_nodes[h]:g})"
-            + (f": {col.reasons[a, b, h]}" if col.reasons is not None and col.reasons[a, b, h] else "")
-            for a, b, h in cells)
+            return lookup.k_value(self, col, limit, mode, float(L_over_B), float(B_over_d), float(h_over_d),
+                                  extrapolate)
+        return lookup.k_values(self, col, limit, mode, L_over_B, B_over_d, h_over_d, extrapolate)
 
     def mu_deep(self, limit, mode, L_over_B, B_over_d, *, extrapolate=False):
         """Deep-water coefficient mu_ij of the d = c = 1 m ellipsoid, bilinear in L/B, B/d.
@@ -281,18 +290,7 @@ class KTable:
         InputError
             Outside the table unless ``extrapolate``, or a mode the table lacks.
         """
-        limit = check_limit(limit)
-        pair = normalize_pair(mode)
-        if pair not in self.pairs:
-            raise InputError(f"mode = {pair!r} is not in this table; it has {list(self.pairs)}")
-        LB, Bd = np.broadcast_arrays(np.asarray(L_over_B, dtype=float), np.asarray(B_over_d, dtype=float))
-        shape = LB.shape
-        LB, Bd = np.atleast_1d(LB).ravel(), np.atleast_1d(Bd).ravel()
-        ia, ta = linear_weights(LB, self.L_over_B, "L_over_B", extrapolate)
-        ib, tb = linear_weights(Bd, self.B_over_d, "B_over_d", extrapolate)
-        mu = np.asarray(self._ds["mu_deep"].sel(limit=limit, pair=pair).values, dtype=float)
-        out = bilinear(np.broadcast_to(mu, (LB.size,) + mu.shape), ia, ta, ib, tb).reshape(shape)
-        return float(out) if out.ndim == 0 else out
+        return lookup.mu_values(self, limit, mode, L_over_B, B_over_d, extrapolate)
 
     def casadi_function(self, limit, modes=("11", "22", "66"), L_over_B=None, B_over_d=None, *,
                         extrapolate=False, of="h_over_d"):
@@ -327,53 +325,8 @@ class KTable:
         Raises
         ------
         InputError
-            For another ``of``; without L_over_B/B_over_d, outside the table, when a needed depth node is
-            undefined, or when a diagonal factor would reach <= 0 anywhere in
-            h/d in [1, inf] (checked here, before a model is built with it).
+            For another ``of``; without L_over_B/B_over_d, outside the table, when a
+            needed depth node is undefined, or when a diagonal factor would reach <= 0
+            anywhere in h/d in [1, inf] (checked here, before a model is built with it).
         """
-        import casadi
-
-        if L_over_B is None or B_over_d is None:
-            raise InputError("casadi_function needs L_over_B and B_over_d (the ship's ratios)")
-        ia, ta = linear_weights(np.atleast_1d(float(L_over_B)), self.L_over_B, "L_over_B", extrapolate)
-        ib, tb = linear_weights(np.atleast_1d(float(B_over_d)), self.B_over_d, "B_over_d", extrapolate)
-        used = corner_weights(int(ia[0]), float(ta[0]), int(ib[0]), float(tb[0]),
-                              self.L_over_B.size, self.B_over_d.size)
-        if of not in ("h_over_d", "d_over_h"):
-            raise InputError(f"of = {of!r} is not valid; expected 'h_over_d' or 'd_over_h'")
-        h = casadi.SX.sym(of)
-        abscissa = depth_abscissa if of == "h_over_d" else abscissa_of_d_over_h
-        outs = []
-        for mode in modes:
-            col = self._column(limit, mode)
-            y, m = col.combined(used)
-            pair = normalize_pair(mode)
-            where = f"k{pair} at limit {limit!r}, L/B = {float(L_over_B):g}, B/d = {float(B_over_d):g}"
-            if not (np.all(np.isfinite(y)) and (m is None or np.all(np.isfinite(m)))):
-                near = [(a, b, hh) for a, b in used for hh in range(col.h_nodes.size) if col.undefined[a, b, hh]]
-                raise InputError(f"{where}: the depth interpolant needs every depth node, and these cells have "
-                                 f"no value: {self._cells_text(col, near)}; use a table without undefined cells "
-                                 f"for this ship")
-            if pair[0] == pair[1]:
-                low, at_h = col.minimum_over_depth(y, m)
-                if not low > 0.0:
-                    raise InputError(f"{where} reaches {low:.4g} <= 0 at h/d = {at_h:.4g} (extrapolated beyond "
-                                     "the table); a shallow-water factor of a diagonal added mass is > 0, and a "
-                                     "model must not run with it: use a table that covers this ship's L/B and B/d")
-            outs.append(casadi_hermite(casadi, abscissa(h, col.scheme), col.x, y, m))
-        return casadi.Function(f"k_of_{of}", [h], [casadi.vertcat(*outs)], [of], ["k"])
-
-
-def _refuse_nonpositive(values, mode, limit, LB, Bd, hd):
-    """InputError if a diagonal k is <= 0 (only an extrapolation can give one: every
-    stored diagonal k is > 0 and the interpolation stays between its nodes)."""
-    pair = normalize_pair(mode)
-    if pair[0] != pair[1]:
-        return
-    bad = np.flatnonzero(np.asarray(values).ravel() <= 0.0)
-    if bad.size:
-        q = int(bad[0])
-        raise InputError(f"k{pair} at limit {limit!r}, L/B = {LB[q]:g}, B/d = {Bd[q]:g}, h/d = {hd[q]:g} "
-                         f"comes out {np.asarray(values).ravel()[q]:.4g} <= 0 (extrapolated beyond the table); "
-                         "a shallow-water factor of a diagonal added mass is > 0: stay inside the table's "
-                         "range or use a table that covers this ship")
+        return lookup.k_function(self, limit, modes, L_over_B, B_over_d, extrapolate=extrapolate, of=of)
