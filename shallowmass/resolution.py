@@ -19,7 +19,24 @@ RESOLUTION_RANGE = (4, 96)
 
 
 def check_resolution(value, name="resolution") -> int:
-    """int(value) if it is an integer N in RESOLUTION_RANGE, else InputError naming ``name``."""
+    """A mesh resolution N as int, checked against RESOLUTION_RANGE.
+
+    Parameters
+    ----------
+    value : int
+        N: panels along each direction of a quadrant.
+    name : str
+        Parameter name for the message.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    InputError
+        For a non-integer or a value outside RESOLUTION_RANGE.
+    """
     import numbers
 
     lo, hi = RESOLUTION_RANGE
@@ -50,14 +67,14 @@ def richardson(coarse, fine, *, order=RICHARDSON_ORDER):
     Parameters
     ----------
     coarse, fine : float, numpy array or xarray.DataArray
-        The quantity on the N and the 2N mesh (same units, broadcastable).
+        The quantity on the N and the 2N mesh [its unit] (broadcastable).
     order : float
-        Convergence order p in panel size (> 0).
+        Convergence order p in panel size [-] (> 0).
 
     Returns
     -------
     (value, error)
-        X_R and |X_2N − X_R|, in the units of the inputs (NaN where either input is).
+        X_R and |X_2N − X_R| [unit of the inputs] (NaN where either input is).
     """
     value = fine + (fine - coarse) / (2.0 ** order - 1.0)
     return value, abs(fine - value)

@@ -41,8 +41,19 @@ RICHARDSON_BASE = {"high": HIGH_RESOLUTION, "table": TABLE_RESOLUTION}
 
 
 def richardson_base(resolution, h_over_d):
-    """Base N of the Richardson pair (N, 2N) of a named resolution ("high", "table") at
-    depth/draft h_over_d [-]: "table" takes TABLE_RESOLUTION_EDGE at h/d = 1 and inf."""
+    """Base N of the Richardson pair (N, 2N) of a named resolution.
+
+    Parameters
+    ----------
+    resolution : str
+        "high" or "table".
+    h_over_d : float
+        Depth/draft [-]; "table" takes TABLE_RESOLUTION_EDGE at h/d = 1 and inf.
+
+    Returns
+    -------
+    int
+    """
     if resolution == "table" and (math.isinf(h_over_d) or h_over_d == 1.0):
         return TABLE_RESOLUTION_EDGE
     return RICHARDSON_BASE[resolution]
@@ -55,9 +66,22 @@ GRADING = (0.5, 0.3)
 
 
 def keel_refinement(h_over_d):
-    """Keel clustering k of the α grid for depth/draft h_over_d: none in deep or moderately
-    deep water, growing as the keel–bottom gap (h − d)/d shrinks below 0.5, so that keel
-    panels stay small compared with the gap (its bottom image is only 2(h − d) away)."""
+    """Keel clustering of the α grid for a depth/draft ratio.
+
+    None in deep or moderately deep water, growing as the keel–bottom gap (h − d)/d
+    shrinks below 0.5, so that keel panels stay small compared with the gap (its bottom
+    image is only 2(h − d) away).
+
+    Parameters
+    ----------
+    h_over_d : float
+        Depth/draft [-] (inf: deep water).
+
+    Returns
+    -------
+    float
+        The ``refine_keel`` of shallowmass.mesh.bodies.ellipsoid [-], in [0, 0.45].
+    """
     if math.isinf(h_over_d):
         return 0.0
     gap = h_over_d - 1.0
@@ -67,8 +91,23 @@ def keel_refinement(h_over_d):
 
 
 def ellipsoid_body(a, b, c, resolution=DEFAULT_RESOLUTION, *, h_over_d=math.inf, symmetry=("y", "x")):
-    """The solver's mesh of the wetted half ellipsoid, half-axes a, b, c [m] (c the draft),
-    resolution N (int ≥ 4), keel refinement chosen from h_over_d."""
+    """The solver's mesh of the wetted half ellipsoid, keel refinement chosen from the depth.
+
+    Parameters
+    ----------
+    a, b, c : float
+        Half-length, half-beam and draft [m].
+    resolution : int
+        N (>= 4): about N² panels per quadrant.
+    h_over_d : float
+        Depth/draft [-] (inf: deep water, no keel refinement).
+    symmetry : tuple of str
+        Symmetry planes of the stored part ("y", "x").
+
+    Returns
+    -------
+    shallowmass.mesh.Mesh
+    """
     from ..mesh.bodies import ellipsoid, panel_counts
 
     na, nb = panel_counts(a, b, c, int(resolution))
@@ -85,8 +124,22 @@ MAX_AUTO_RESOLUTION = 40
 
 
 def default_resolution(a, b, c, h_over_d=math.inf):
-    """DEFAULT_RESOLUTION, raised in steps of 2 (up to MAX_AUTO_RESOLUTION) until the keel
-    panels are at most solver.KEEL_WARN_RATIO times their gap to the bottom (h/d < ~1.1)."""
+    """The "default" resolution N for an ellipsoid at a depth.
+
+    DEFAULT_RESOLUTION, raised in steps of 2 (up to MAX_AUTO_RESOLUTION) until the keel
+    panels are at most solver.KEEL_WARN_RATIO times their gap to the bottom (h/d < ~1.1).
+
+    Parameters
+    ----------
+    a, b, c : float
+        Half-length, half-beam and draft [m].
+    h_over_d : float
+        Depth/draft [-].
+
+    Returns
+    -------
+    int
+    """
     from ..mesh.checks import keel_gap_ratio
     from .solver import KEEL_WARN_RATIO
 
@@ -113,22 +166,49 @@ def _resolution(resolution):
 def solve_ellipsoid(a, b, c, *, h_over_d=math.inf, limits=LIMITS, resolution="default", rho=1025.0,
                     deep_reference=True, heave_c1_zero=False, green=None, output="dataset",
                     return_potentials=False, on_violation="raise", backend="numba"):
-    """Added mass of the half ellipsoid (x/a)² + (y/b)² + (z/c)² ≤ 1, 0 ≤ z ≤ c, floating
-    in water of depth h = h_over_d·c.
+    """Added mass of the floating half ellipsoid in water of depth h = h_over_d·c.
 
-    a, b, c    : half-length, half-beam, draft [m] (> 0).
-    resolution : "default" (N = DEFAULT_RESOLUTION, raised near the bottom by
-                 :func:`default_resolution`), an int N (≈ N² panels per quadrant),
-                 "high": Richardson extrapolation from N = HIGH_RESOLUTION and 2N,
-                 or "table": the same from N = TABLE_RESOLUTION and 2N
-                 (TABLE_RESOLUTION_EDGE at h/d = 1 and in deep water);
-                 ``mu_error`` then holds |μ_2N − μ_R| per entry (else NaN).
-    Other keywords as :func:`shallowmass.bem.solve` (``output="arrays"``: a SolveArrays;
-    ``return_potentials``: the potentials of the mesh ``ellipsoid_body(a, b, c, N)``, of
-    the finer mesh 2N with a Richardson resolution).
-    a, b, c    : also within shallowmass.bem.checks.SIZE_RANGE [m] (InputError).
-    ``on_violation`` applies to each solve and to the Richardson value; ``backend`` to
-    each solve ("auto" decides per solve, :func:`shallowmass.bem.solver.choose_backend`).
+    The body is (x/a)² + (y/b)² + (z/c)² ≤ 1, 0 ≤ z ≤ c. With a Richardson resolution
+    ("high", "table") every variable, k included, is the Richardson value of the N and 2N
+    solves (:func:`shallowmass.resolution.richardson`) and ``mu_error`` holds
+    |μ_2N − μ_R| per entry (else NaN).
+
+    Parameters
+    ----------
+    a, b, c : float
+        Half-length, half-beam, draft [m] (> 0, within shallowmass.bem.checks.SIZE_RANGE).
+    h_over_d : float
+        Depth/draft [-], >= 1 (inf: deep water).
+    limits : sequence of str
+        Subset of ("zero", "infinite").
+    resolution : str or int
+        "default" (N = DEFAULT_RESOLUTION, raised near the bottom by
+        :func:`default_resolution`), an int N (≈ N² panels per quadrant), "high"
+        (Richardson from N = HIGH_RESOLUTION and 2N) or "table" (from N =
+        TABLE_RESOLUTION and 2N; TABLE_RESOLUTION_EDGE at h/d = 1 and in deep water).
+    rho : float
+        Water density [kg/m^3].
+    deep_reference, heave_c1_zero, green : as :func:`shallowmass.bem.solve`.
+    output : str
+        "dataset" or "arrays" (a SolveArrays).
+    return_potentials : bool
+        The potentials of the mesh ``ellipsoid_body(a, b, c, N)`` (of the finer mesh 2N
+        with a Richardson resolution).
+    on_violation : str
+        "raise" or "label"; applies to each solve and to the Richardson value.
+    backend : str
+        "numba", "numpy" or "auto" for each solve
+        (:func:`shallowmass.bem.solver.choose_backend`).
+
+    Returns
+    -------
+    xarray.Dataset or SolveArrays
+        As :func:`shallowmass.bem.solve`.
+
+    Raises
+    ------
+    InputError
+        For bad sizes, depth, resolution, output or on_violation.
     """
     from .checks import check_on_violation, check_result, check_size
 
@@ -172,7 +252,7 @@ def richardson(coarse, fine, *, order=RICHARDSON_ORDER, elapsed=None):
     coarse, fine : xarray.Dataset
         :func:`shallowmass.bem.solve` results on the meshes N and 2N of one body.
     order : float
-        Convergence order p in panel size (default 2, docs/bem.md).
+        Convergence order p in panel size [-] (default 2, docs/bem.md).
     elapsed : float, optional
         Wall time of both solves [s], stored as attribute ``elapsed_total``.
 
@@ -198,13 +278,37 @@ def richardson(coarse, fine, *, order=RICHARDSON_ORDER, elapsed=None):
 
 def convergence_study(a, b, c, h_over_d=math.inf, levels=(8, 16, 32), *, limits=LIMITS,
                       heave_c1_zero=False, rho=1025.0):
-    """Solve the ellipsoid at resolutions ``levels`` (each the double of the previous: panels
-    ×4 per step) and return a dict with per level the diagonal μ_ii per limit, and per step
-    the observed order p = log2(e1/e2) (e: changes between successive levels), the
-    Richardson value from the two finest levels and the error estimates |μ − μ_R|.
+    """The ellipsoid at a sequence of resolutions, each the double of the previous.
 
-    Keys: "levels", "panels", "mu" (level, limit, mode), "order" (step, limit, mode),
-    "extrapolated" (limit, mode), "error" (level, limit, mode), "seconds" per level.
+    Per level the diagonal μ_ii per limit, per step the observed order p = log2(e1/e2)
+    (e: changes between successive levels), the Richardson value from the two finest
+    levels and the error estimates |μ − μ_R|.
+
+    Parameters
+    ----------
+    a, b, c : float
+        Half-length, half-beam and draft [m].
+    h_over_d : float
+        Depth/draft [-].
+    levels : sequence of int
+        Resolutions N, each twice the previous (panels ×4 per step).
+    limits : sequence of str
+    heave_c1_zero : bool
+        As :func:`shallowmass.bem.solve`.
+    rho : float
+        Water density [kg/m^3].
+
+    Returns
+    -------
+    dict
+        "levels", "panels", "mu" (level, limit, mode) [-], "order" (step, limit, mode) [-],
+        "extrapolated" (limit, mode) [-], "error" (level, limit, mode) [-], "seconds" [s]
+        per level, "limits".
+
+    Raises
+    ------
+    InputError
+        For levels that do not double, or a bad depth.
     """
     levels = [int(v) for v in levels]
     if len(levels) < 2 or any(l2 != 2 * l1 for l1, l2 in zip(levels, levels[1:])):

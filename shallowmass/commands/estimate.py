@@ -9,6 +9,13 @@ HULL_HELP = "hull for --direct / --write-hull-table (one of --mesh, --offsets, -
 
 
 def register(subparsers):
+    """Add the subcommand to the ``shallowmass`` parser: a ship's factors from the charts (paper 3.9), or the direct BEM on its hull.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The CLI's subparsers.
+    """
     p = subparsers.add_parser(
         "estimate", help="k11, k22, k66 (K=0) and K=inf factors of a ship from the tables (paper 3.9)",
         description="Shallow-water factors k_ij of a ship by the equivalent-ellipsoid method of "
@@ -95,6 +102,22 @@ def _estimate(args, table, L, B, d, Cb, depth):
 
 
 def run(args):
+    """Run ``shallowmass estimate`` for the parsed arguments.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+
+    Returns
+    -------
+    int
+        The exit status (0: success).
+
+    Raises
+    ------
+    InputError
+        For bad arguments (the CLI turns it into one line and exit 2).
+    """
     from ..errors import InputError
     from ..tables.ktable import load_table
 

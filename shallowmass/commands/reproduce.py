@@ -2,6 +2,13 @@
 
 
 def register(subparsers):
+    """Add the subcommand to the ``shallowmass`` parser: the paper's figures into a directory.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The CLI's subparsers.
+    """
     p = subparsers.add_parser(
         "reproduce",
         help="recompute the paper's figures (CSV tables + PNG plots) into a directory",
@@ -14,6 +21,18 @@ def register(subparsers):
 
 
 def run(args):
+    """Run ``shallowmass reproduce`` for the parsed arguments.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+
+    Returns
+    -------
+    int
+        The exit status (0: success); errors propagate as shallowmass errors, which the
+        CLI turns into one line and exit 2.
+    """
     from ..paper.reproduce import reproduce
 
     reproduce(args.out, figures=args.figures, progress=lambda line: print(line, flush=True))

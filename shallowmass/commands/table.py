@@ -9,6 +9,13 @@ DEFAULT_H_OVER_D = (1.00, 1.10, 1.25, 1.50, 2.50, 5.00)
 
 
 def register(subparsers):
+    """Add the subcommand to the ``shallowmass`` parser: solve a grid of ellipsoid cells into a table file (or build one from the paper's CSV).
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The CLI's subparsers.
+    """
     p = subparsers.add_parser(
         "table", help="solve the ellipsoid grid of the paper's Fig. 10 (or any grid) into a table file",
         description="Sweep ellipsoids (c = d = 1 m, b = B/2, a = L/2) over L/B, B/d and h/d with the "
@@ -44,6 +51,22 @@ def register(subparsers):
 
 
 def run(args):
+    """Run ``shallowmass table`` for the parsed arguments.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+
+    Returns
+    -------
+    int
+        The exit status (0: success).
+
+    Raises
+    ------
+    InputError
+        For bad arguments (the CLI turns it into one line and exit 2).
+    """
     from ..fileio import check_writable
     from ..tables.ktable import KTable
 

@@ -152,12 +152,28 @@ def _paper_fig10_points(bodies):
 @figure("fig6")
 def reproduce_fig6(out_dir, levels=(6, 8, 12, 16, 24), potential_resolution=16,
                    potential_h_over_d=(math.inf, 2.0, 1.5, 1.1)):
-    """The paper's Fig. 6 (sphere a = 1 m, heave, K = inf): the panel potential phi [m per
-    m/s] against alpha [rad] (the polar angle from the keel, z = a cos(alpha)) on the
-    ``potential_resolution`` mesh at the depths ``potential_h_over_d`` (inf: deep water,
-    the paper's case, exact -(a/2) cos(alpha)); and mu33 against the mesh resolution
-    ``levels`` at h = inf. Returns [convergence CSV, convergence PNG, potential CSV,
-    potential PNG]."""
+    """The paper's Fig. 6: the heave potential on a floating sphere (K = inf) and mu33's convergence.
+
+    The panel potential phi [m per m/s] against alpha [rad] (the polar angle from the keel,
+    z = a cos(alpha)) on the ``potential_resolution`` mesh at the depths
+    ``potential_h_over_d`` (inf: deep water, the paper's case, exact -(a/2) cos(alpha)),
+    and mu33 against the mesh resolution ``levels`` in deep water (sphere a = 1 m).
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+    levels : sequence of int
+        Mesh resolutions N of the convergence study.
+    potential_resolution : int
+        Mesh resolution N of the potential curves.
+    potential_h_over_d : sequence of float
+        Depth/draft [-] of the potential curves (inf: deep water).
+
+    Returns
+    -------
+    list of str
+        [convergence CSV, convergence PNG, potential CSV, potential PNG].
+    """
     paths = _fig6_convergence(out_dir, levels)
     return paths + _fig6_potential(out_dir, int(potential_resolution), potential_h_over_d)
 
@@ -265,7 +281,21 @@ def _fig6_convergence(out_dir, levels):
 
 @figure("fig7")
 def reproduce_fig7(out_dir, h_values=CURVE_H_OVER_D, resolution=FIGURE_RESOLUTION):
-    """Sphere a = b = c = 1 m: k11 (= k22), k33, k55, k66 vs d/h at K = 0 and K = inf."""
+    """Fig. 7, the sphere a = b = c = 1 m: k11 (= k22), k33, k55, k66 vs d/h at both limits.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+    h_values : sequence of float
+        Depth/draft [-] of the curve.
+    resolution : str or int
+        As ``solve_ellipsoid``.
+
+    Returns
+    -------
+    list of str
+        [CSV, PNG].
+    """
     os.makedirs(out_dir, exist_ok=True)
     deep, sols = _solve_curve(1.0, 1.0, 1.0, h_values, resolution)
     rows = _curve_rows("sphere", deep, sols)
@@ -283,7 +313,21 @@ def reproduce_fig7(out_dir, h_values=CURVE_H_OVER_D, resolution=FIGURE_RESOLUTIO
 
 @figure("fig9")
 def reproduce_fig9(out_dir, h_values=CURVE_H_OVER_D, resolution=FIGURE_RESOLUTION):
-    """Ellipsoids a = 5, 10 m, b = 1.25 m, c = 1 m: factors vs d/h at both limits."""
+    """Fig. 9, ellipsoids a = 5, 10 m, b = 1.25 m, c = 1 m: factors vs d/h at both limits.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+    h_values : sequence of float
+        Depth/draft [-] of the curves.
+    resolution : str or int
+        As ``solve_ellipsoid``.
+
+    Returns
+    -------
+    list of str
+        [CSV, PNG].
+    """
     os.makedirs(out_dir, exist_ok=True)
     rows = []
     for a in (5.0, 10.0):
@@ -303,9 +347,21 @@ def reproduce_fig9(out_dir, h_values=CURVE_H_OVER_D, resolution=FIGURE_RESOLUTIO
 
 
 def comparison_rows(table: KTable | None = None, paper: KTable | None = None):
-    """Rows (dicts) of every paper Fig. 10 value beside the table's: keys figure, mode,
-    limit, quantity, B_over_d, L_over_B, h_over_d, paper, solver, solver_error,
-    difference (solver - paper), rel_difference."""
+    """Every Fig. 10 value of the paper beside the table's.
+
+    Parameters
+    ----------
+    table : KTable, optional
+        The solver's table (None: the shipped default).
+    paper : KTable, optional
+        The paper's (None: the shipped transcription).
+
+    Returns
+    -------
+    list of dict
+        Keys figure, mode, limit, quantity, B_over_d, L_over_B, h_over_d, paper, solver,
+        solver_error, difference (solver - paper) and rel_difference [-].
+    """
     table = load_table() if table is None else table
     paper = KTable.from_paper_csv(PAPER_CSV) if paper is None else paper
     mine = {(r["limit"], r["quantity"], float(r["B_over_d"]), float(r["L_over_B"]), float(r["h_over_d"])): r
@@ -330,9 +386,23 @@ COMPARISON_HEADER = ["figure", "mode", "limit", "quantity", "B_over_d", "L_over_
 
 @figure("paper_vs_solver")
 def reproduce_paper_vs_solver(out_dir, table=None):
-    """paper_vs_solver.csv: each Fig. 10 value, the table's value, its error estimate and
-    the differences; paper_vs_solver_summary.csv: per figure and depth, max |rel diff| and
-    an explanation column (first line: a ``#`` comment pointing to docs/tables.md)."""
+    """paper_vs_solver.csv and its per-chart summary with an explanation column.
+
+    The CSV lists each Fig. 10 value, the table's value, its error estimate and the
+    difference; the summary (first line: a ``#`` comment pointing to docs/tables.md)
+    aggregates per chart and depth.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+    table : KTable, optional
+        The solver's table (None: the shipped default).
+
+    Returns
+    -------
+    list of str
+        [CSV, summary CSV].
+    """
     os.makedirs(out_dir, exist_ok=True)
     rows = comparison_rows(table)
     text = _csv_text(COMPARISON_HEADER, [[r[c] if isinstance(r[c], str) else _fmt(r[c]) for c in COMPARISON_HEADER]
@@ -361,8 +431,24 @@ _DISCRETISATION_NOTE_ABOVE = 0.02
 
 
 def difference_explanation(quantity, limit, h_over_d, max_abs_rel):
-    """Why this solver and the paper differ for one summary row, where it is known
-    (docs/tables.md, 'Paper vs solver'); empty when the difference is within ~2 %."""
+    """Why this solver and the paper differ for one summary row, where it is known.
+
+    Parameters
+    ----------
+    quantity : str
+        "k11", ...
+    limit : str
+        "zero" or "infinite".
+    h_over_d : float
+        Depth/draft [-].
+    max_abs_rel : float
+        Largest |relative difference| of the row [-].
+
+    Returns
+    -------
+    str
+        The reason (docs/tables.md, "Paper vs solver"); empty within ~2 %.
+    """
     hd = float(h_over_d)
     if quantity == "k33" and limit == "infinite" and hd == 1.0:
         return ("item 4: K = inf heave with the keel on the bottom (h/d = 1) has no rigid-body meaning; "
@@ -386,8 +472,22 @@ def difference_explanation(quantity, limit, h_over_d, max_abs_rel):
 
 @figure("fig10")
 def reproduce_fig10(out_dir, table=None):
-    """Fig. 10 (a)-(g): per chart a CSV (paper layout + error, the table's values) and a
-    PNG of k vs h/d for the nine (L/B, B/d) with the interpolant and the paper's points."""
+    """Fig. 10 (a)-(g) from the table, with the interpolant and the paper's points.
+
+    Per chart a CSV (paper layout + error, the table's values) and a PNG of k vs h/d for
+    the nine (L/B, B/d).
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+    table : KTable, optional
+        None: the shipped default.
+
+    Returns
+    -------
+    list of str
+        The written paths.
+    """
     from ..plotting import pyplot, save_figure_atomic
 
     os.makedirs(out_dir, exist_ok=True)

@@ -57,7 +57,19 @@ FIG4 = {"h": 10.0, "R": 1.0, "Z_min": 0.0, "Z_max": 20.0}
 
 @figure("fig3")
 def reproduce_fig3(out_dir, n=200):
-    """Fig. 3: h = 10 m, Z = 1 m, R from 0.1 to 20 m (n points): fig3.csv, fig3.png."""
+    """Fig. 3: h = 10 m, Z = 1 m, R from 0.1 to 20 m: fig3.csv, fig3.png.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+    n : int
+        Number of points.
+
+    Returns
+    -------
+    list of str
+        [CSV, PNG].
+    """
     out_dir = _prepare(out_dir)
     R = np.linspace(FIG3["R_min"], FIG3["R_max"], n)
     cols = green_comparison(FIG3["h"], R, np.full_like(R, FIG3["Z"]))
@@ -72,7 +84,19 @@ def reproduce_fig3(out_dir, n=200):
 
 @figure("fig4")
 def reproduce_fig4(out_dir, n=201):
-    """Fig. 4: h = 10 m, R = 1 m, Z from 0 to 2h = 20 m (n points): fig4.csv, fig4.png."""
+    """Fig. 4: h = 10 m, R = 1 m, Z from 0 to 2h = 20 m: fig4.csv, fig4.png.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+    n : int
+        Number of points.
+
+    Returns
+    -------
+    list of str
+        [CSV, PNG].
+    """
     out_dir = _prepare(out_dir)
     Z = np.linspace(FIG4["Z_min"], FIG4["Z_max"], n)
     cols = green_comparison(FIG4["h"], np.full_like(Z, FIG4["R"]), Z)

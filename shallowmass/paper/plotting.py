@@ -4,10 +4,21 @@ from ..plotting import pyplot, save_figure_atomic
 
 
 def plot_green_comparison(columns, xname, title, path):
-    """Three panels (f, df/dR, df/dZ against the column ``xname``) comparing the series
-    f (2.16), the infinite integral f1 (2.20) and the wrong finite integral f2 (2.24),
-    as in the paper's Figs. 3 and 4. ``columns``: dict name -> 1-D array (the CSV's
-    columns, values in [1/m], [1/m^2]); ``path``: PNG file written atomically."""
+    """Three panels (f, df/dR, df/dZ) comparing the representations, as the paper's Figs. 3, 4.
+
+    The series f (2.16), the infinite integral f1 (2.20) and the wrong finite integral
+    f2 (2.24) against the column ``xname``.
+
+    Parameters
+    ----------
+    columns : dict
+        name -> 1-D array: the CSV's columns (values [1/m], derivatives [1/m^2]).
+    xname : str
+        "R" or "Z" [m].
+    title : str
+    path : str or path-like
+        PNG file, written atomically.
+    """
     plt = pyplot()
     x = columns[xname]
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), constrained_layout=True)

@@ -25,6 +25,11 @@ def figure(name):
     name : str
         The figure's name on the command line (``shallowmass reproduce --figures``).
 
+    Returns
+    -------
+    callable
+        The decorator (it returns ``fn`` unchanged).
+
     Raises
     ------
     ValueError

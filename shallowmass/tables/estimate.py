@@ -23,25 +23,68 @@ MODES = {"zero": ("11", "22", "66"), "infinite": ("11", "22", "33", "66")}
 
 
 def cb_shift(Cb):
-    """The depth shift (C_b - pi/6)/2 [-] of paper (3.9): h_e/d = h/d - cb_shift(C_b).
+    """The depth shift (C_b - pi/6)/2 of paper (3.9): h_e/d = h/d - cb_shift(C_b).
 
     The one place the shift is written; the table lookup of a ship (here), the maneuver
-    model (maneuver.inertia) and the environments (through maneuver) use it."""
+    model (maneuver.inertia) and the environments (through maneuver) use it. Plain
+    arithmetic: floats, numpy arrays and CasADi symbols alike.
+
+    Parameters
+    ----------
+    Cb : float or array_like
+        Block coefficient [-], 0 < Cb <= 1 (not checked here).
+
+    Returns
+    -------
+    float or ndarray
+        The shift in h/d [-] (pi/6 = 0.5236 is the ellipsoid's block coefficient: no shift).
+    """
     return (Cb - math.pi / 6.0) / 2.0
 
 
 def effective_d_over_h(d_over_h, Cb):
-    """Effective depth coordinate d/h_e [-] of paper (3.9) for d/h [-] and block coefficient
-    Cb [-]: h_e/d = h/d - cb_shift(Cb) written in s = d/h, s_e = s/(1 - cb_shift(Cb) s);
-    deep water s = 0 stays 0 exactly. Plain arithmetic, so floats, numpy arrays and CasADi
+    """Effective depth coordinate d/h_e of paper (3.9) from d/h.
+
+    h_e/d = h/d - cb_shift(Cb) written in s = d/h: s_e = s/(1 - cb_shift(Cb) s); deep
+    water s = 0 stays 0 exactly. Plain arithmetic, so floats, numpy arrays and CasADi
     symbols alike (the maneuver model's factor Function); no checks: callers check h/d
-    (> 1 or inf) at their entry point, where 1 - cb_shift s > 0 for every Cb in (0, 1]."""
+    (> 1 or inf) at their entry point, where 1 - cb_shift s > 0 for every Cb in (0, 1].
+
+    Parameters
+    ----------
+    d_over_h : float, array_like or casadi expression
+        s = draft/depth [-].
+    Cb : float
+        Block coefficient [-].
+
+    Returns
+    -------
+    Same kind as ``d_over_h``
+        s_e = d/h_e [-].
+    """
     return d_over_h / (1.0 - cb_shift(Cb) * d_over_h)
 
 
 def effective_h_over_d(h_over_d, Cb):
-    """Effective depth ratio h_e/d [-] of paper (3.9) for depth ratio h/d [-] and block
-    coefficient Cb [-] (0 < Cb <= 1). Vectorised; h/d = inf stays inf."""
+    """Effective depth ratio h_e/d = h/d - cb_shift(Cb) of paper (3.9), vectorised.
+
+    Parameters
+    ----------
+    h_over_d : float or array_like
+        Depth/draft [-], > 0 (inf stays inf).
+    Cb : float or array_like
+        Block coefficient [-], 0 < Cb <= 1.
+
+    Returns
+    -------
+    float or ndarray
+        h_e/d [-].
+
+    Raises
+    ------
+    InputError
+        For Cb outside (0, 1] or h/d <= 0 or NaN.
+    """
     Cb_arr = np.asarray(Cb, dtype=float)
     if np.any(~np.isfinite(Cb_arr)) or np.any(Cb_arr <= 0) or np.any(Cb_arr > 1):
         bad = Cb_arr[~((Cb_arr > 0) & (Cb_arr <= 1))].flat[0]
@@ -54,17 +97,44 @@ def effective_h_over_d(h_over_d, Cb):
 
 
 def estimate_ship(L, B, d, Cb, depth, *, table: KTable | None = None, extrapolate: bool = False) -> dict:
-    """k_ij of a ship of length L [m], beam B [m], draft d [m], block coefficient Cb [-]
-    in water of depth ``depth`` [m] (inf: deep water), by the paper's method (3.9).
+    """Shallow-water factors k_ij of a ship by the paper's method (3.9).
 
-    Returns a dict with the inputs, ``L_over_B``, ``B_over_d``, ``h_over_d``,
-    ``h_e_over_d``, per limit ``zero`` {k11, k22, k66} and ``infinite`` {k11, k22,
-    k33, k66}, ``table`` (its source), ``warnings`` (list of texts), ``outside`` (the
-    texts saying where the ship leaves the chart; empty inside) and ``extrapolated``
-    (True when values outside the chart were extrapolated). When the
-    ship is outside the chart (L/B, B/d beyond the table, or h_e/d below its first
-    node, e.g. h_e/d < 1) an AccuracyWarning is issued and the value is NaN, or the
-    table's documented linear extrapolation when ``extrapolate=True``.
+    The ellipsoid charts are read at the effective depth h_e/d = h/d - cb_shift(Cb),
+    interpolated in L/B and B/d. When the ship is outside the chart (L/B, B/d beyond the
+    table, or h_e/d below its first node, e.g. h_e/d < 1) an AccuracyWarning is issued
+    and the value is NaN, or the table's documented linear extrapolation when
+    ``extrapolate=True``.
+
+    Parameters
+    ----------
+    L, B, d : float
+        Length, beam and draft [m] (> 0).
+    Cb : float
+        Block coefficient [-], in (0, 1].
+    depth : float
+        Water depth h [m], >= d (inf: deep water).
+    table : KTable, optional
+        The charts; None: the shipped default table.
+    extrapolate : bool
+        Extrapolate outside the chart instead of giving NaN.
+
+    Returns
+    -------
+    dict
+        The inputs, ``L_over_B``, ``B_over_d``, ``h_over_d``, ``h_e_over_d`` [-], per limit
+        ``zero`` {k11, k22, k66} and ``infinite`` {k11, k22, k33, k66} [-], ``table`` (its
+        source), ``warnings`` (texts), ``outside`` (the texts saying where the ship leaves
+        the chart; empty inside) and ``extrapolated`` (bool).
+
+    Raises
+    ------
+    InputError
+        For a dimension <= 0, Cb outside (0, 1] or depth < d (aground).
+
+    Warns
+    -----
+    AccuracyWarning
+        Outside the chart (see above).
     """
     L = check_range("L", L, 0, lo_open=True)
     B = check_range("B", B, 0, lo_open=True)
@@ -115,12 +185,30 @@ def estimate_ship(L, B, d, Cb, depth, *, table: KTable | None = None, extrapolat
 
 
 def bem_ship(mesh, h_over_d_values, *, limits=("zero", "infinite")) -> dict:
-    """The direct way: k_ij of the ship's own hull ``mesh`` (shallowmass.mesh.Mesh of the
-    wetted surface, solver frame, draft d = max z) from the BEM at each h/d [-] in
-    ``h_over_d_values`` (> 1, or inf: k = 1). Returns {h_over_d: {limit: {"k11", "k22",
-    "k33", "k66"}}} with NaN where undefined (K = 0 heave), plus key "panels".
-    Through :func:`shallowmass.tables.hull.hull_table` (one deep-water solve shared by every
-    depth); imports the solver lazily.
+    """The direct way: k_ij of the ship's own hull from the BEM at each depth.
+
+    Through :func:`shallowmass.tables.hull.hull_table` (one deep-water solve shared by
+    every depth); imports the solver lazily.
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        The wetted hull, solver frame, draft d = max z [m].
+    h_over_d_values : sequence of float
+        Depth/draft [-], each > 1 or inf (k = 1).
+    limits : sequence of str
+        "zero" and/or "infinite".
+
+    Returns
+    -------
+    dict
+        {h_over_d: {limit: {"k11", "k22", "k33", "k66"}}} [-], NaN where undefined (K = 0
+        heave), plus key "panels".
+
+    Raises
+    ------
+    InputError
+        For an h/d <= 1.
     """
     from .hull import hull_table
 
@@ -140,8 +228,26 @@ def bem_ship(mesh, h_over_d_values, *, limits=("zero", "infinite")) -> dict:
 
 
 def compare_ship(mesh, L, B, d, Cb, h_over_d_values, *, table: KTable | None = None) -> list:
-    """Rows comparing the chart estimate (3.9) with the BEM on the hull at each h/d:
-    dicts with h_over_d, h_e_over_d, limit, quantity, estimate, bem, rel_difference."""
+    """Rows comparing the chart estimate (3.9) with the BEM on the hull at each depth.
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        The wetted hull (as :func:`bem_ship`).
+    L, B, d : float
+        Length, beam, draft [m] for the estimate.
+    Cb : float
+        Block coefficient [-].
+    h_over_d_values : sequence of float
+        Depth/draft [-] (> 1 or inf).
+    table : KTable, optional
+        The charts; None: the shipped default.
+
+    Returns
+    -------
+    list of dict
+        h_over_d, h_e_over_d [-], limit, quantity, estimate, bem [-], rel_difference [-].
+    """
     direct = bem_ship(mesh, h_over_d_values)
     rows = []
     for hd in h_over_d_values:

@@ -116,6 +116,15 @@ def pair_mode_name(pair: str) -> str:
 def check_limit(limit) -> str:
     """``limit`` if it is one of shallowmass.LIMITS ("zero": K = 0, "infinite": K = inf).
 
+    Parameters
+    ----------
+    limit : str
+
+    Returns
+    -------
+    str
+        ``limit``.
+
     Raises
     ------
     InputError
@@ -200,10 +209,12 @@ def make_dataset(*, L_over_B, B_over_d, h_over_d, pairs, k, k_error=None, mu_dee
     cell_reason : array_like of str, optional, shape of k
         Why a single cell of a defined entry has no value ("" = defined); None: every
         cell of a defined entry is defined.
-    source, creation_command : str
-        Global attributes (who made the numbers; the command that made the file).
+    source : str
+        Global attribute: who made the numbers.
     solver_settings : dict, optional
         Stored as JSON in the attribute ``solver_settings``.
+    creation_command : str
+        Global attribute: the command that made the file.
 
     Returns
     -------
@@ -314,8 +325,18 @@ def validate(ds: xr.Dataset, *, where: str) -> None:
 
 
 def cell_undefined(ds: xr.Dataset) -> np.ndarray:
-    """Boolean array (limit, pair, L_over_B, B_over_d, h_over_d): True where the file marks
-    a cell of a defined entry as having no value (``cell_reason`` not empty)."""
+    """Where the table marks a cell of a defined entry as having no value.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A table.
+
+    Returns
+    -------
+    ndarray of bool, shape (limit, pair, L_over_B, B_over_d, h_over_d)
+        True where ``cell_reason`` is not empty.
+    """
     if "cell_reason" not in ds:
         return np.zeros(ds["k"].shape, dtype=bool)
     return np.char.str_len(np.asarray(ds["cell_reason"].values, dtype=str)) > 0

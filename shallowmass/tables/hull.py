@@ -37,9 +37,29 @@ SQUAT_PRESSURE = "linear"
 class HullParticulars:
     """Main dimensions of a wetted hull measured on its mesh (solver frame).
 
-    L: length over the wetted mesh, max x - min x [m] (the wetted length: not L_pp for
-    a hull with a bulb or a transom); B: beam, largest breadth [m];
-    d: draft, max z [m]; volume: displaced volume [m^3]; Cb = volume / (L B d) [-].
+    Parameters
+    ----------
+    L : float
+        Length over the wetted mesh, max x - min x [m] (the wetted length: not L_pp for a
+        hull with a bulb or a transom).
+    B : float
+        Beam, largest breadth [m].
+    d : float
+        Draft, max z [m].
+    volume : float
+        Displaced volume [m^3].
+    Cb : float
+        Block coefficient volume / (L B d) [-], in (0, 1].
+
+    Attributes
+    ----------
+    L_over_B, B_over_d : float
+        The ratios [-].
+
+    Raises
+    ------
+    InputError
+        For a dimension <= 0 or Cb outside (0, 1].
     """
 
     L: float
@@ -55,18 +75,35 @@ class HullParticulars:
 
     @property
     def L_over_B(self) -> float:
+        """Length/beam [-]."""
         return self.L / self.B
 
     @property
     def B_over_d(self) -> float:
+        """Beam/draft [-]."""
         return self.B / self.d
 
 
 def particulars(mesh, *, volume: float | None = None) -> HullParticulars:
-    """L, B, d [m], volume [m^3] and C_b [-] of the wetted hull ``mesh``.
+    """Main dimensions of the wetted hull ``mesh``.
 
-    ``volume`` [m^3]: use this displaced volume (e.g. the offsets' own, independent of
-    the panels) instead of the mesh's for C_b.
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        The wetted hull (solver frame, z down, d = max z).
+    volume : float, optional
+        Displaced volume [m^3] to use for C_b (e.g. the offsets' own, independent of the
+        panels) instead of the mesh's.
+
+    Returns
+    -------
+    HullParticulars
+        L, B, d [m], volume [m^3], C_b [-].
+
+    Raises
+    ------
+    InputError
+        For a degenerate mesh (no length, beam, draft or volume).
     """
     full = mesh.full()
     v = np.asarray(full.vertices, dtype=float)
@@ -134,26 +171,47 @@ def hull_table(mesh, *, h_over_d=DEFAULT_H_OVER_D, limits=LIMITS, name: str | No
                dimensions: HullParticulars | None = None, creation_command: str = "") -> KTable:
     """k_ij(h/d) table of one hull from the BEM on its own mesh.
 
-    mesh     : shallowmass.mesh.Mesh of the wetted hull (solver frame, z down, d = max z).
-    h_over_d : finite depth ratios h/d [-] (> 1: at h/d = 1 a flat-bottomed hull lies on the
-               sea bed; no repeats, sorted here);
-               deep water is implicit (k = 1).
-    limits   : subset of ("zero", "infinite"); a limit not solved is NaN in the table.
-    name     : hull name for the ``source`` attribute ("shallowmass BEM on hull <name>");
-               default the mesh's name.
-    coarse   : optional coarser mesh of the same hull; the per-cell error is
-               |k(mesh) - k(coarse)| (conservative; NaN without it).
-    volume   : displaced volume [m^3] for C_b (default: the mesh's).
-    pairs    : mode pairs ij to store (default 11, 22, 33, 66).
-    progress : tqdm progress bar over the solves.
-    dimensions : HullParticulars to record instead of the ones measured on the mesh (e.g.
-               L_pp [m] instead of the wetted length of a hull with a bulb or a transom,
-               so that the single L/B node matches the manoeuvring model's ship); the
-               measured ones must agree within 10 % (a guard against another hull).
-
     The L_over_B and B_over_d coordinates hold one value each, the hull's; attributes
-    hull_L, hull_B, hull_d [m], hull_volume [m^3], hull_Cb [-], hull_name. mu_deep is
-    the hull's own deep-water coefficient (paper 2.27 with l = 1 m, at its real size).
+    hull_L, hull_B, hull_d [m], hull_volume [m^3], hull_Cb [-], hull_name. mu_deep is the
+    hull's own deep-water coefficient (paper 2.27 with l = 1 m, at its real size).
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        The wetted hull (solver frame, z down, d = max z).
+    h_over_d : sequence of float
+        Finite depth/draft ratios [-] (> 1: at h/d = 1 a flat-bottomed hull lies on the sea
+        bed; no repeats, sorted here); deep water is implicit (k = 1).
+    limits : sequence of str
+        Subset of ("zero", "infinite"); a limit not solved is NaN in the table.
+    name : str, optional
+        Hull name for the ``source`` attribute ("shallowmass BEM on hull <name>"); default
+        the mesh's name.
+    coarse : shallowmass.mesh.Mesh, optional
+        A coarser mesh of the same hull; the per-cell error is |k(mesh) - k(coarse)|
+        (conservative; NaN without it).
+    volume : float, optional
+        Displaced volume [m^3] for C_b (default: the mesh's).
+    pairs : sequence
+        Mode pairs ij to store (default 11, 22, 33, 66).
+    progress : bool
+        tqdm progress bar over the solves.
+    dimensions : HullParticulars, optional
+        Dimensions to record instead of the ones measured on the mesh (e.g. L_pp [m]
+        instead of the wetted length of a hull with a bulb or a transom, so that the single
+        L/B node matches the manoeuvring model's ship); the measured ones must agree within
+        10 % (a guard against another hull).
+    creation_command : str
+        Recorded in the table.
+
+    Returns
+    -------
+    KTable
+
+    Raises
+    ------
+    InputError
+        For bad depths, limits, pairs or dimensions, or a coarse mesh of another hull.
     """
     from tqdm.auto import tqdm
 
@@ -249,8 +307,27 @@ def hull_table(mesh, *, h_over_d=DEFAULT_H_OVER_D, limits=LIMITS, name: str | No
 
 
 def offsets_pair(offsets, *, n_x: int = 40, n_girth: int = 16, name: str | None = None):
-    """(fine, coarse) meshes of an Offsets table: n_x x n_girth panels per side and half
-    that in each direction (the pair :func:`hull_table` uses for its error estimate)."""
+    """Fine and coarse meshes of an Offsets table, the pair :func:`hull_table` uses.
+
+    Parameters
+    ----------
+    offsets : shallowmass.mesh.Offsets
+    n_x, n_girth : int
+        Panels per side along the length and the girth of the fine mesh (even, >= 4); the
+        coarse one has half as many in each direction.
+    name : str, optional
+        Mesh name.
+
+    Returns
+    -------
+    (Mesh, Mesh)
+        (fine, coarse).
+
+    Raises
+    ------
+    InputError
+        For odd or too small panel numbers.
+    """
     from ..mesh import offsets_mesh
 
     for nm, v in (("n_x", n_x), ("n_girth", n_girth)):

@@ -46,18 +46,22 @@ def hermite_segment(t, dx, y0, m0, y1, m1):
     Parameters
     ----------
     t : float, array or casadi expression
-        Position in the interval, (x - x0)/dx: 0 at its start, 1 at its end.
+        Position in the interval, (x - x0)/dx [-]: 0 at its start, 1 at its end.
     dx : float or array
         Length of the interval x1 - x0 [unit of x].
-    y0, y1 : float or array
-        Values at the two ends [unit of y].
-    m0, m1 : float or array
-        Slopes dy/dx at the two ends [unit of y / unit of x].
+    y0 : float or array
+        Value at the start [unit of y].
+    m0 : float or array
+        Slope dy/dx at the start [unit of y / unit of x].
+    y1 : float or array
+        Value at the end [unit of y].
+    m1 : float or array
+        Slope dy/dx at the end [unit of y / unit of x].
 
     Returns
     -------
     Same kind as the inputs
-        h00(t) y0 + h10(t) dx m0 + h01(t) y1 + h11(t) dx m1, with the basis
+        h00(t) y0 + h10(t) dx m0 + h01(t) y1 + h11(t) dx m1 [unit of y], with the basis
         h00 = 2t^3 - 3t^2 + 1, h10 = t^3 - 2t^2 + t, h01 = -2t^3 + 3t^2, h11 = t^3 - t^2
         (exactly y0 at t = 0 and y1 at t = 1).
     """
@@ -68,7 +72,20 @@ def hermite_segment(t, dx, y0, m0, y1, m1):
 
 
 def linear_segment(t, y0, y1):
-    """y0 + t (y1 - y0): the linear scheme's piece (t as in :func:`hermite_segment`)."""
+    """The linear scheme's piece y0 + t (y1 - y0).
+
+    Parameters
+    ----------
+    t : float or array
+        Position in the interval [-] (as in :func:`hermite_segment`).
+    y0, y1 : float or array
+        Values at the two ends [unit of y].
+
+    Returns
+    -------
+    Same kind as the inputs
+        [unit of y].
+    """
     return y0 + t * (y1 - y0)
 
 
@@ -92,8 +109,20 @@ def depth_abscissa(h_over_d, scheme):
 
 
 def abscissa_of_d_over_h(d_over_h, scheme):
-    """:func:`depth_abscissa` from s = d/h [-] itself (0 = deep water; no 1/x on the way):
-    s for the "-s" schemes, u = sqrt(1 - s) for "pchip-u"."""
+    """:func:`depth_abscissa` from s = d/h itself (no 1/x on the way).
+
+    Parameters
+    ----------
+    d_over_h : float, array or casadi expression
+        s = draft/depth [-], 0 = deep water.
+    scheme : str
+        One of H_SCHEMES.
+
+    Returns
+    -------
+    Same kind as ``d_over_h``
+        s for the "-s" schemes, u = sqrt(1 - s) for "pchip-u" [-].
+    """
     if scheme == "pchip-u":
         return (1.0 - d_over_h) ** 0.5
     return d_over_h
@@ -105,15 +134,16 @@ def node_slopes(x, y, scheme):
     Parameters
     ----------
     x : ndarray, shape (n,)
-        Ascending abscissae.
+        Ascending abscissae [unit of x].
     y : ndarray, shape (n, ...)
-        Values along axis 0, all finite.
+        Values along axis 0, all finite [unit of y].
     scheme : str
         One of H_SCHEMES.
 
     Returns
     -------
-    ndarray of the shape of ``y``, or None for "linear-s" (no slopes: linear pieces).
+    ndarray or None
+        Slopes of the shape of ``y`` [unit of y / unit of x]; None for "linear-s" (linear pieces).
     """
     from scipy.interpolate import CubicSpline, PchipInterpolator
 
@@ -125,10 +155,24 @@ def node_slopes(x, y, scheme):
 
 
 def node_slopes_runs(x, y, scheme):
-    """:func:`node_slopes` column by column over the runs of finite values (NaN elsewhere).
+    """:func:`node_slopes` column by column over the runs of finite values.
 
-    An undefined node leaves NaN slopes only beside itself and is never interpolated
-    across; columns without NaN take the vectorised path unchanged (same numbers).
+    An undefined node (NaN) leaves NaN slopes only beside itself and is never
+    interpolated across; columns without NaN take the vectorised path unchanged.
+
+    Parameters
+    ----------
+    x : ndarray, shape (n,)
+        Ascending abscissae [unit of x].
+    y : ndarray, shape (n, ...)
+        Values along axis 0, NaN where undefined [unit of y].
+    scheme : str
+        One of H_SCHEMES.
+
+    Returns
+    -------
+    ndarray or None
+        Slopes [unit of y / unit of x], NaN beside undefined nodes; None for "linear-s".
     """
     finite = np.isfinite(y)
     if finite.all() or scheme == "linear-s":
@@ -162,17 +206,19 @@ def hermite(xq, x, y, m, *, extrapolate):
     Parameters
     ----------
     xq : ndarray, shape (q,)
-        Query abscissae.
+        Query abscissae [unit of x].
     x : ndarray, shape (n,)
-        Ascending nodes, n >= 2.
+        Ascending nodes, n >= 2 [unit of x].
     y, m : ndarray, shape (n, ...)
-        Values and slopes at the nodes (``m`` None: linear pieces).
+        Values [unit of y] and slopes [unit of y / unit of x] at the nodes (``m`` None:
+        linear pieces).
     extrapolate : bool
         Beyond the end nodes: linear continuation with the end slope if True, else NaN.
 
     Returns
     -------
     ndarray, shape (q, ...)
+        The curve at ``xq`` [unit of y].
     """
     n = x.size
     idx = np.clip(np.searchsorted(x, xq, side="right") - 1, 0, n - 2)
@@ -207,16 +253,16 @@ def casadi_hermite(casadi, xs, x, y, m):
     casadi : module
         The casadi module (passed in: importing it is the caller's choice).
     xs : casadi.SX or casadi.MX
-        The abscissa expression.
+        The abscissa expression [unit of x].
     x, y : ndarray, shape (n,)
-        Ascending nodes and values of one column.
+        Ascending nodes [unit of x] and values [unit of y] of one column.
     m : ndarray, shape (n,), or None
-        Slopes (None: linear pieces).
+        Slopes [unit of y / unit of x] (None: linear pieces).
 
     Returns
     -------
     casadi expression
-        Piecewise (``if_else``), linear beyond the end nodes with the end slopes.
+        Piecewise (``if_else``), linear beyond the end nodes with the end slopes [unit of y].
     """
     n = x.size
     pieces = []
@@ -251,15 +297,20 @@ class DepthColumn:
     Parameters
     ----------
     values : ndarray, shape (n_LB, n_Bd, n_h)
-        The quantity at the finite depth nodes (NaN: undefined cell).
+        The quantity at the finite depth nodes [-] (NaN: undefined cell).
     h_nodes : ndarray, shape (n_h,)
         Depth/draft nodes [-], ascending, finite.
     scheme : str
         One of H_SCHEMES.
     deep : ndarray, shape (n_LB, n_Bd), optional
-        Value at h/d = inf (default 1: a shallow-water factor).
+        Value at h/d = inf [-] (default 1: a shallow-water factor).
     reasons : ndarray of str, shape (n_LB, n_Bd, n_h), optional
         Why a cell is undefined (for messages).
+
+    Raises
+    ------
+    InputError
+        For an unknown ``scheme``.
     """
 
     def __init__(self, values, h_nodes, scheme, *, deep=None, reasons=None):
@@ -286,13 +337,35 @@ class DepthColumn:
         self._m = None if self.m is None else self.m.tolist()
 
     def values(self, xq):
-        """All columns at abscissae ``xq`` (shape (q,)) -> (q, n_LB, n_Bd); linear
-        continuation beyond the end nodes."""
+        """All columns at abscissae ``xq``, continued linearly beyond the end nodes.
+
+        Parameters
+        ----------
+        xq : ndarray, shape (q,)
+            Abscissae [-] (:func:`depth_abscissa`).
+
+        Returns
+        -------
+        ndarray, shape (q, n_LB, n_Bd)
+            The quantity [-].
+        """
         return hermite(xq, self.x, self.y, self.m, extrapolate=True)
 
     def scalar(self, xq, a, b):
-        """Column (a, b) at one abscissa ``xq`` [float], in plain Python (the same
-        arithmetic as :meth:`values`)."""
+        """Column (a, b) at one abscissa in plain Python (the arithmetic of :meth:`values`).
+
+        Parameters
+        ----------
+        xq : float
+            Abscissa [-].
+        a, b : int
+            L/B and B/d node indices.
+
+        Returns
+        -------
+        float
+            The quantity [-].
+        """
         x, y, m = self._x, self._y, self._m
         n = len(x)
         if xq > x[-1] or xq < x[0]:  # linear continuation with the end slope
@@ -308,16 +381,43 @@ class DepthColumn:
         return hermite_segment(t, dx, y0, m[i][a][b], y1, m[i + 1][a][b])
 
     def combined(self, weights):
-        """Values and slopes (n_x,) of the weighted sum of columns {(a, b): w}: the
-        column of a fixed (L/B, B/d) (the bilinear sum commutes with the Hermite form)."""
+        """Values and slopes of a weighted sum of columns: the column of a fixed (L/B, B/d).
+
+        The bilinear sum commutes with the Hermite form, so this column's curve is the
+        bilinear interpolation of the node columns' curves.
+
+        Parameters
+        ----------
+        weights : dict
+            {(a, b): weight [-]} (:func:`corner_weights`).
+
+        Returns
+        -------
+        (ndarray, ndarray or None)
+            Values [-] and slopes [-] at the n_x nodes.
+        """
         y = sum(w * self.y[:, a, b] for (a, b), w in weights.items())
         m = None if self.m is None else sum(w * self.m[:, a, b] for (a, b), w in weights.items())
         return y, m
 
     def minimum_over_depth(self, y, m):
-        """(min value, its h/d) of the curve (y, m) over h/d in [1, inf], checked on
-        2001 points of the abscissa plus the nodes (continuation below the first node
-        included)."""
+        """Smallest value of a curve (y, m) over h/d in [1, inf] and where it is.
+
+        Checked on 2001 points of the abscissa plus the nodes, the continuation below the
+        first node included.
+
+        Parameters
+        ----------
+        y : ndarray, shape (n_x,)
+            Values at the nodes [-].
+        m : ndarray, shape (n_x,), or None
+            Slopes at the nodes [-].
+
+        Returns
+        -------
+        (float, float)
+            The minimum [-] and its h/d [-].
+        """
         ends = [depth_abscissa(1.0, self.scheme), depth_abscissa(math.inf, self.scheme)]
         xq = np.unique(np.concatenate([np.linspace(min(ends), max(ends), 2001), self.x]))
         v = hermite(xq, self.x, y, m, extrapolate=True)
@@ -327,8 +427,20 @@ class DepthColumn:
         return float(v[q]), (math.inf if s <= 0.0 else 1.0 / s)
 
     def cells_near(self, ia, ib, hd):
-        """Undefined cells among the L/B, B/d corners (index lists) and the two depth
-        nodes around h/d: [(ia, ib, ih)]."""
+        """Undefined cells among the given L/B, B/d corners and the two depth nodes around h/d.
+
+        Parameters
+        ----------
+        ia, ib : list of int
+            L/B and B/d node indices.
+        hd : float
+            Depth/draft [-].
+
+        Returns
+        -------
+        list of tuple
+            (ia, ib, ih) index triples.
+        """
         j = int(np.searchsorted(self.h_nodes, hd))
         hs = {min(max(j - 1, 0), self.h_nodes.size - 1), min(j, self.h_nodes.size - 1)}
         if math.isfinite(hd) and hd >= self.h_nodes[-1]:
@@ -390,7 +502,28 @@ def linear_weights(xq, nodes, name, extrapolate):
 
 
 def scalar_weight(v, nodes, name, extrapolate):
-    """:func:`linear_weights` for one float ``v`` and a list ``nodes``: (i, t)."""
+    """:func:`linear_weights` for one value and a list of nodes.
+
+    Parameters
+    ----------
+    v : float
+        Query value [-].
+    nodes : list of float
+        Ascending nodes [-].
+    name : str
+        Parameter name for messages.
+    extrapolate : bool
+
+    Returns
+    -------
+    (int, float)
+        Lower node index and the weight [-] of the next node.
+
+    Raises
+    ------
+    InputError
+        Outside the nodes without ``extrapolate``, or inf.
+    """
     lo, hi = nodes[0], nodes[-1]
     if len(nodes) == 1 and not math.isinf(v):
         if not extrapolate:
@@ -405,9 +538,25 @@ def scalar_weight(v, nodes, name, extrapolate):
 
 
 def bilinear(vals, ia, ta, ib, tb):
-    """Bilinear combination of ``vals`` (q, n_LB, n_Bd) per query q with the weights of
-    :func:`linear_weights`; exact at the nodes (t = 0 or 1 takes the node's value), and a
-    corner of weight 0 is not used at all (it may be an undefined cell, NaN)."""
+    """Bilinear combination of the columns per query, exact at the nodes.
+
+    A weight of exactly 0 or 1 takes the node's value, and a corner of weight 0 is not
+    used at all (it may be an undefined cell, NaN).
+
+    Parameters
+    ----------
+    vals : ndarray, shape (q, n_LB, n_Bd)
+        Values per query and node [unit of the quantity].
+    ia, ta : ndarray, shape (q,)
+        Lower L/B node index (int) and the weight of the next node [-] (:func:`linear_weights`).
+    ib, tb : ndarray, shape (q,)
+        The same for B/d [-].
+
+    Returns
+    -------
+    ndarray, shape (q,)
+        [unit of the quantity].
+    """
     q = np.arange(vals.shape[0])
     nL, nB = vals.shape[1], vals.shape[2]
     ia1 = np.minimum(ia + 1, nL - 1)
@@ -422,8 +571,24 @@ def bilinear(vals, ia, ta, ib, tb):
 
 
 def bilinear_scalar(at, ia, ta, ib, tb, nL, nB):
-    """:func:`bilinear` for one query: ``at(a, b)`` gives the value of corner (a, b);
-    corners of weight 0 are not evaluated."""
+    """:func:`bilinear` for one query; corners of weight 0 are not evaluated.
+
+    Parameters
+    ----------
+    at : callable
+        ``at(a, b)`` -> value of corner (a, b) [unit of the quantity].
+    ia, ta : int, float
+        Lower L/B node index and the weight of the next node [-].
+    ib, tb : int, float
+        The same for B/d [-].
+    nL, nB : int
+        Numbers of L/B and B/d nodes.
+
+    Returns
+    -------
+    float
+        [unit of the quantity].
+    """
     ia1, ib1 = min(ia + 1, nL - 1), min(ib + 1, nB - 1)
     v00 = at(ia, ib)
     a0 = v00 if ta == 0.0 else (at(ia1, ib) if ta == 1.0 else v00 + ta * (at(ia1, ib) - v00))
@@ -435,8 +600,22 @@ def bilinear_scalar(at, ia, ta, ib, tb, nL, nB):
 
 
 def corner_weights(ia, ta, ib, tb, nL, nB):
-    """{(a, b): weight} of the four bilinear corners, coinciding corners (single-node
-    axes) summed and zero weights dropped."""
+    """Weights of the four bilinear corners, coinciding corners summed, zeros dropped.
+
+    Parameters
+    ----------
+    ia, ta : int, float
+        Lower L/B node index and the weight of the next node [-].
+    ib, tb : int, float
+        The same for B/d [-].
+    nL, nB : int
+        Numbers of L/B and B/d nodes (a single-node axis makes corners coincide).
+
+    Returns
+    -------
+    dict
+        {(a, b): weight [-]}.
+    """
     ia1, ib1 = min(ia + 1, nL - 1), min(ib + 1, nB - 1)
     out = {}
     for key, w in (((ia, ib), (1 - ta) * (1 - tb)), ((ia1, ib), ta * (1 - tb)),

@@ -230,8 +230,9 @@ def csv_rows(ds: xr.Dataset) -> list:
 
 
 def csv_text(ds: xr.Dataset) -> str:
-    """CSV text of a table: the paper transcription's columns plus ``error`` and
-    ``table_sha256`` (the content hash of the table, the same in every row).
+    """CSV text of a table, with the columns ``error`` and ``table_sha256``.
+
+    ``table_sha256`` is the content hash of the table, the same in every row.
 
     Parameters
     ----------
@@ -250,7 +251,18 @@ def csv_text(ds: xr.Dataset) -> str:
 
 
 def write_csv(ds: xr.Dataset, path) -> str:
-    """Write :func:`csv_text` of ``ds`` to ``path`` atomically and return the text."""
+    """Write :func:`csv_text` of ``ds`` to ``path`` atomically.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+    path : str or path-like
+
+    Returns
+    -------
+    str
+        The text written.
+    """
     text = csv_text(ds)
     atomic_write(pathlib.Path(path), lambda tmp: pathlib.Path(tmp).write_text(text, encoding="utf-8"))
     return text

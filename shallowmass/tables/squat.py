@@ -34,15 +34,46 @@ _BODY = ("L_over_B", "B_over_d")
 
 
 def has_squat(table) -> bool:
-    """True if the table (KTable or Dataset) holds the squat variables."""
+    """Whether a table holds the squat variables.
+
+    Parameters
+    ----------
+    table : KTable or xarray.Dataset
+
+    Returns
+    -------
+    bool
+    """
     ds = getattr(table, "dataset", table)
     return all(f"squat_{q}" in ds for q in QUANTITIES) and "squat_deep_s" in ds and "squat_deep_theta" in ds
 
 
 def add_squat_variables(ds: xr.Dataset, *, C_s, C_theta, deep_s, deep_theta, C_s_error=None,
                         C_theta_error=None, pressure: str) -> xr.Dataset:
-    """A copy of the table Dataset ``ds`` with the squat variables (arrays of shape
-    (n_LB, n_Bd, n_h) and (n_LB, n_Bd) for the deep limits) and its content hash renewed."""
+    """A copy of a table with the squat variables and its content hash renewed.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A table.
+    C_s, C_theta : array_like, shape (n_LB, n_Bd, n_h)
+        Sinkage and trim coefficients per cell [-] (module doc), NaN where undefined.
+    deep_s, deep_theta : array_like, shape (n_LB, n_Bd)
+        Deep-water limits of C_s d/h and C_theta d/h [-].
+    C_s_error, C_theta_error : array_like, optional
+        Their absolute errors [-] (None: NaN, unknown).
+    pressure : str
+        The hull pressure used ("bernoulli" or "linear", shallowmass.squat.PRESSURES).
+
+    Returns
+    -------
+    xarray.Dataset
+
+    Raises
+    ------
+    InputError
+        If an array has the wrong shape.
+    """
     shape = tuple(ds.sizes[d] for d in _CELL)
     out = ds.copy()
 
@@ -131,9 +162,24 @@ def squat_coefficient(table, quantity, L_over_B, B_over_d, h_over_d, *, extrapol
 
 
 def sweep_squat_variables(ds: xr.Dataset, spec, results) -> xr.Dataset:
-    """``ds`` with the squat variables from the sweep's per-cell results (their "squat"
-    entries, shallowmass.squat.ellipsoid_cell_squat); ``ds`` unchanged if a cell has none
-    (a custom solver, or limits without "zero")."""
+    """A sweep's table with the squat variables of its per-cell results.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The assembled table.
+    spec : SweepSpec
+        The grid of the sweep.
+    results : dict
+        Cell -> :func:`shallowmass.tables.sweep.solve_cell` output (its "squat" entry,
+        shallowmass.squat.ellipsoid_cell_squat).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``ds`` with the squat variables, or ``ds`` unchanged if a cell has none (a custom
+        solver, or limits without "zero").
+    """
     if not results or any("squat" not in r for r in results.values()):
         return ds
     nL, nB, nH = len(spec.L_over_B), len(spec.B_over_d), len(spec.h_over_d)

@@ -53,9 +53,27 @@ ALL_PAIRS = tuple(f"{i}{j}" for i in range(1, 7) for j in range(i, 7))
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class SweepSpec:
-    """The grid of a sweep. Ratios [-]; ``h_over_d`` finite values >= 1 (deep water is
-    always added); ``resolution`` as the solver takes it ("default", "high", "table" or an
-    integer N in shallowmass.resolution.RESOLUTION_RANGE)."""
+    """The grid of a sweep (frozen, keyword-only); values are sorted and checked.
+
+    Parameters
+    ----------
+    L_over_B, B_over_d : tuple of float
+        Length/beam and beam/draft nodes [-], > 0.
+    h_over_d : tuple of float
+        Finite depth/draft nodes [-], >= 1 (deep water is always added).
+    limits : tuple of str
+        Non-empty subset of shallowmass.LIMITS.
+    all_pairs : bool
+        All 21 pairs ij (i <= j) instead of the paper's 11, 22, 33, 66.
+    resolution : str or int
+        As the solver takes it: "default", "high", "table" or an integer N in
+        shallowmass.resolution.RESOLUTION_RANGE.
+
+    Raises
+    ------
+    InputError
+        For an empty or out-of-range axis, bad limits or resolution.
+    """
 
     L_over_B: tuple = (4.0, 6.0, 8.0)
     B_over_d: tuple = (2.0, 2.5, 3.0)
@@ -83,10 +101,16 @@ class SweepSpec:
 
     @property
     def pairs(self):
+        """The mode pairs of the table ("11", ...)."""
         return ALL_PAIRS if self.all_pairs else PAPER_PAIRS
 
     def cells(self):
-        """Every cell: the finite depths, then one deep cell per (L/B, B/d)."""
+        """Every cell: the finite depths, then one deep cell per (L/B, B/d).
+
+        Returns
+        -------
+        list of Cell
+        """
         out = []
         for lb in self.L_over_B:
             for bd in self.B_over_d:
@@ -98,7 +122,18 @@ class SweepSpec:
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Cell:
-    """One solve: ellipsoid semi-axes a = L/2, b = B/2, c = d = 1 [m] at depth h/d [-]."""
+    """One solve: ellipsoid semi-axes a = L/2, b = B/2, c = d = 1 m at depth/draft h/d.
+
+    Parameters
+    ----------
+    L_over_B, B_over_d : float
+        [-].
+    h_over_d : float
+        Depth/draft [-] (inf: the deep cell).
+    limits : tuple of str
+    resolution : str or int
+        As in :class:`SweepSpec`.
+    """
 
     L_over_B: float
     B_over_d: float
@@ -113,7 +148,18 @@ class Cell:
         return (self.L_over_B * b, b, 1.0)  # L = 2a = (L/B) 2b
 
     def key(self, solver_id: str) -> str:
-        """sha256 of every parameter that changes this cell's result."""
+        """sha256 of every parameter that changes this cell's result.
+
+        Parameters
+        ----------
+        solver_id : str
+            :func:`solver_id` of the solver.
+
+        Returns
+        -------
+        str
+            64 hex digits: the cache file's name.
+        """
         a, b, c = self.axes
         payload = {"cache_format": CACHE_FORMAT, "a": repr(a), "b": repr(b), "c": repr(c),
                    "h_over_d": repr(self.h_over_d), "limits": list(self.limits),
@@ -148,7 +194,17 @@ def _high_levels(solver, resolution="high", h_over_d=2.0):
 
 
 def solver_id(solver) -> str:
-    """Name + version + resolution settings of a solver callable, part of every cache key."""
+    """Name, version and resolution settings of a solver callable, part of every cache key.
+
+    Parameters
+    ----------
+    solver : callable or None
+        None: shallowmass.bem.solve_ellipsoid.
+
+    Returns
+    -------
+    str
+    """
     if solver is None:
         from ..bem import ellipsoid as ell
 
@@ -167,8 +223,7 @@ def _finite_or_none(a):
 
 
 def solve_cell(cell: Cell, solver=None) -> dict:
-    """Solve one cell and return a JSON-ready dict: per limit 6x6 ``mu``, ``k``,
-    ``mu_error``, ``k_error`` (None where undefined), plus panels, reasons, seconds.
+    """Solve one cell into a JSON-ready dict of its mu, k and their errors.
 
     resolution "high" or "table": two solves at N and 2N (panels x4) and the Richardson
     step of mu and of k itself (shallowmass.resolution.richardson: X_R = X_2N +
@@ -276,7 +331,23 @@ def _cache_path(cache_dir, cell, sid):
 
 
 def read_cache(path: pathlib.Path, key: str):
-    """The cached result, or None if missing or corrupt (bad JSON, checksum or key)."""
+    """A cached cell result, or None if missing or corrupt (bad JSON, checksum or key).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    key : str
+        :meth:`Cell.key` the file must hold.
+
+    Returns
+    -------
+    dict or None
+
+    Warns
+    -----
+    CacheWarning
+        For a corrupt file (the cell is then recomputed).
+    """
     try:
         doc = json.loads(path.read_text(encoding="utf-8"))
         body = doc["result"]
@@ -293,6 +364,17 @@ def read_cache(path: pathlib.Path, key: str):
 
 
 def write_cache(path: pathlib.Path, key: str, cell: Cell, result: dict) -> None:
+    """Write one cell's result atomically with its key and a checksum of its payload.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    key : str
+        :meth:`Cell.key`.
+    cell : Cell
+    result : dict
+        :func:`solve_cell` output.
+    """
     doc = {"cache_format": CACHE_FORMAT, "key": key, "cell": dataclasses.asdict(cell) | {"h_over_d": repr(cell.h_over_d)},
            "sha256": hashlib.sha256(json.dumps(result, sort_keys=True).encode()).hexdigest(), "result": result}
     text = json.dumps(doc, sort_keys=True, allow_nan=False)
@@ -394,17 +476,39 @@ def run_sweep(spec: SweepSpec, *, solver=None, workers=None, scheduler=None, cac
               progress=True, creation_command="", scheduler_timeout=SCHEDULER_TIMEOUT) -> KTable:
     """Solve every cell of ``spec`` (skipping cells found in ``cache``) and assemble the table.
 
-    workers: local processes (None: os.cpu_count(); 1: in this process). They end when
-        this process dies, even by SIGKILL.
-    scheduler: Dask distributed scheduler address (or a ``distributed.Client``).
-    scheduler_timeout: seconds [> 0] to wait for the scheduler and for its first worker
-        (InputError naming the address and the worker count when none comes).
-    cache: directory for per-cell results (created if missing); None: no cache. A
-        relative path is resolved here, on the client, and with a scheduler the workers
-        are asked whether they see it; if not, this process writes the cells itself.
+    Parameters
+    ----------
+    spec : SweepSpec
+    solver : callable, optional
+        As :func:`solve_cell` (None: the BEM, imported in the workers only).
+    workers : int, optional
+        Local processes (None: os.cpu_count(); 1: in this process). They end when this
+        process dies, even by SIGKILL.
+    scheduler : str or distributed.Client, optional
+        Dask distributed scheduler address (needs the extra ``dask``).
+    cache : str or path-like, optional
+        Directory for per-cell results (created if missing); None: no cache. A relative
+        path is resolved here, on the client, and with a scheduler the workers are asked
+        whether they see it; if not, this process writes the cells itself.
+    progress : bool
+        Show a tqdm progress bar.
+    creation_command : str
+        Recorded in the table.
+    scheduler_timeout : float
+        Seconds [s] (> 0) to wait for the scheduler and for its first worker.
 
-    Ctrl-C raises SweepInterrupted (a KeyboardInterrupt) whose message says how many
-    cells are kept and how to resume; worker processes are ended.
+    Returns
+    -------
+    KTable
+        With the squat variables when the default solver solved K = 0.
+
+    Raises
+    ------
+    InputError
+        For bad arguments, a missing Dask, or a scheduler without workers in time.
+    SweepInterrupted
+        On Ctrl-C (a KeyboardInterrupt); the message says how many cells are kept and how
+        to resume; worker processes are ended.
     """
     if workers is not None:
         workers = int(check_range("workers", workers, 1))
@@ -551,7 +655,25 @@ def _shared_cache(client, cache):
 
 def assemble(spec: SweepSpec, results: dict, *, solver_name: str, creation_command: str = "",
              wall_seconds: float = math.nan, solved: int = 0) -> KTable:
-    """Build the KTable from per-cell results (dict Cell -> solve_cell output)."""
+    """Build the table from per-cell results.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    results : dict
+        Cell -> :func:`solve_cell` output.
+    solver_name : str
+        :func:`solver_id`, recorded in ``solver_settings``.
+    creation_command : str
+    wall_seconds : float
+        Wall time of the sweep [s], recorded.
+    solved : int
+        Cells solved in this run (the others came from the cache), recorded.
+
+    Returns
+    -------
+    KTable
+    """
     pairs = spec.pairs
     nL, nB, nH = len(spec.L_over_B), len(spec.B_over_d), len(spec.h_over_d)
     k = np.full((2, len(pairs), nL, nB, nH), np.nan)
