@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 
 from shallowmass.errors import InputError, ShallowmassError, import_failure_text
@@ -216,6 +217,19 @@ def _plot(args, runs, info):
     plt.close(fig)
 
 
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _one_blas_thread():
+    """One BLAS thread for this process when numpy is not imported yet and the user chose
+    none: the command does no large dense algebra (8 × 8 Jacobians), and OpenBLAS's
+    thread pool only costs start-up CPU on a shared machine (~0.08 s of ~0.6 s measured
+    on 2 cores, benchmarks/bench_startup.py --turning). In a process that already imported
+    numpy (tests, notebooks) nothing changes."""
+    if "numpy" not in sys.modules and not any(v in os.environ for v in BLAS_THREAD_VARIABLES):
+        os.environ["OPENBLAS_NUM_THREADS"] = "1"
+
+
 def main(argv=None) -> int:
     """Run the ``maneuver`` command line.
 
@@ -230,6 +244,7 @@ def main(argv=None) -> int:
         Exit status: 0 success, 2 bad input (one line ``maneuver: error: ...`` on stderr),
         1 a broken installation.
     """
+    _one_blas_thread()
     args = build_parser().parse_args(argv)
     try:
         return _run(args)

@@ -84,3 +84,26 @@ def test_turning_command_line_imports_only_what_it_runs(tmp_path):
     not_needed = ("maneuver.scenarios", "shallowmass.plotting", "shallowmass.tables", "shallowmass.estimate",
                   "matplotlib", "xarray", "scipy", "csv")
     assert [m for m in not_needed if m in out["mods"]] == []
+
+
+def test_command_line_runs_blas_single_threaded_unless_the_user_chose(tmp_path):
+    code = ("import contextlib, io, json, os, sys\nfrom maneuver.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    rc = main(['turning', '--h-over-d', '1.5', '--json'])\n"
+            "from threadpoolctl import threadpool_info\n"
+            "blas = [i['num_threads'] for i in threadpool_info() if i['user_api'] == 'blas']\n"
+            "print(json.dumps({'rc': rc, 'env': os.environ.get('OPENBLAS_NUM_THREADS'), 'blas': blas}))")
+    base = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS",
+                                                             "MKL_NUM_THREADS")}
+    base.update(PYTHONPATH=str(ROOT), SHALLOWMASS_CACHE=str(tmp_path / "cache"))
+
+    def run(**extra):
+        p = subprocess.run([sys.executable, "-c", code], env={**base, **extra}, capture_output=True, text=True,
+                           cwd=tmp_path, timeout=600)
+        assert p.returncode == 0, p.stderr[-2000:]
+        return json.loads(p.stdout.strip().splitlines()[-1])
+
+    out = run()
+    assert out["rc"] == 0 and out["env"] == "1" and out["blas"] and set(out["blas"]) == {1}
+    mine = run(OPENBLAS_NUM_THREADS="2")  # the user's choice stays
+    assert mine["env"] == "2"
