@@ -83,7 +83,8 @@ def turning_startup(baseline=TURNING_BASELINE, repeat=9):
     compiles it. With PYTHONDONTWRITEBYTECODE every module is compiled from source on every
     run (~70 ms of this command on 2 cores), which no user sees. Both trees get an empty
     CasADi cache filled by that first run. Prints the median and minimum wall time, the
-    median CPU time (user + system of the child) and the ratios old/new.
+    median CPU time (user + system of the child) and the ratios old/new, and the same for
+    the floor: ``python -c "import casadi"`` (numpy and CasADi, one BLAS thread).
     """
     work = pathlib.Path(tempfile.mkdtemp(prefix="bench_turning_"))
     old_tree = work / "baseline"
@@ -94,14 +95,21 @@ def turning_startup(baseline=TURNING_BASELINE, repeat=9):
     cwd.mkdir()
     res = {"old": [], "new": []}
 
+    trees["floor"] = ROOT
+    res["floor"] = []
+
     def once(tag):
         env = {k: v for k, v in os.environ.items() if k not in ("PYTHONDONTWRITEBYTECODE", "NUMBA_CACHE_DIR")}
         env.update(PYTHONPATH=str(trees[tag]), SHALLOWMASS_CACHE=str(work / f"cache-{tag}"),
                    PYTHONPYCACHEPREFIX=str(work / f"pyc-{tag}"), MPLBACKEND="Agg")
+        # "floor": the interpreter with numpy and CasADi imported (one BLAS thread, as the
+        # command sets it), the part of the start-up no change to maneuver can remove
+        cmd = ["-c", "import casadi"] if tag == "floor" else ["-c", _LAUNCH.format(pkg=pkg), *argv]
+        if tag == "floor":
+            env["OPENBLAS_NUM_THREADS"] = "1"
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-c", _LAUNCH.format(pkg=pkg), *argv], cwd=cwd, env=env,
-                              capture_output=True, text=True)
+        proc = subprocess.run([sys.executable, *cmd], cwd=cwd, env=env, capture_output=True, text=True)
         wall = time.perf_counter() - t0
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         if proc.returncode != 0:
@@ -110,10 +118,10 @@ def turning_startup(baseline=TURNING_BASELINE, repeat=9):
 
     try:
         load0 = os.getloadavg()[0]
-        for tag in ("old", "new"):  # compile the bytecode, fill the CasADi caches
+        for tag in ("old", "new", "floor"):  # compile the bytecode, fill the CasADi caches
             once(tag)
         for _ in range(repeat):
-            for tag in ("old", "new"):
+            for tag in ("old", "new", "floor"):
                 res[tag].append(once(tag))
     finally:
         subprocess.run(["git", "worktree", "remove", "--force", str(old_tree)], cwd=ROOT, check=False)
@@ -121,14 +129,16 @@ def turning_startup(baseline=TURNING_BASELINE, repeat=9):
     print(f"maneuver {' '.join(argv)}\nbaseline {baseline} vs {ROOT}, warm, bytecode compiled, {repeat} runs "
           f"each (load average {load0:.1f} -> {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs)")
     med = {}
-    for tag in ("old", "new"):
+    for tag in ("old", "new", "floor"):
         walls = [w for w, _ in res[tag]]
         cpus = [c for _, c in res[tag]]
         med[tag] = (statistics.median(walls), statistics.median(cpus))
-        print(f"  {tag}: wall median {med[tag][0]:.3f} s, min {min(walls):.3f} s; CPU median {med[tag][1]:.3f} s")
+        print(f"  {tag:5s}: wall median {med[tag][0]:.3f} s, min {min(walls):.3f} s; CPU median {med[tag][1]:.3f} s")
     print(f"  old/new: wall {med['old'][0] / med['new'][0]:.2f}x, CPU {med['old'][1] / med['new'][1]:.2f}x; "
           f"target {TURNING_TARGET_S} s wall: {'met' if med['new'][0] <= TURNING_TARGET_S else 'NOT met'} "
           f"(median)")
+    print(f"  above the floor (python + import numpy, casadi): old {med['old'][0] - med['floor'][0]:.3f} s, "
+          f"new {med['new'][0] - med['floor'][0]:.3f} s wall")
     return med
 
 
