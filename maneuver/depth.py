@@ -6,7 +6,7 @@ public entry points (:class:`maneuver.model.MMGModel` methods, :func:`maneuver.t
 command line). Each entry point checks h/d once and converts it once, with
 :func:`d_over_h`; everything below it — the model's parameter vector p = [d/h], the
 correction sets, the k-factor Function with the C_b shift of paper eq. (3.9)
-(:func:`shallowmass.estimate.effective_d_over_h`) and the table interpolant — works in
+(:func:`shallowmass.tables.estimate.effective_d_over_h`) and the table interpolant — works in
 s = d/h ∈ [0, 1), 0 = deep water, which is finite where h/d is not.
 
 Names: "depth" means the water depth h in metres; ratios are named ``h_over_d`` or

@@ -16,7 +16,7 @@ the BEM or the Green functions):
 
 Symbolically the depth coordinate is s = d/h ∈ [0, 1) (0 = deep water), from the model's
 parameter vector to the table interpolant (maneuver.depth): the C_b shift is applied in s,
-s_e = d/h_e = s/(1 − shift·s) (:func:`shallowmass.estimate.effective_d_over_h`), and the
+s_e = d/h_e = s/(1 − shift·s) (:func:`shallowmass.tables.estimate.effective_d_over_h`), and the
 table's CasADi interpolant takes s_e itself (``KTable.casadi_function(..., of="d_over_h")``).
 The factors are ``if_else(s > 0, k_table(s_e), 1)``: deep water is exactly k = 1.
 """
@@ -79,7 +79,7 @@ def _table_squat(ship, ktab, kind) -> dict | None:
     outside it (the ship file's own [squat] data then stay)."""
     if kind != "table":
         return None
-    from shallowmass import squat_table
+    from shallowmass.tables import squat as squat_table
 
     ds = getattr(ktab, "dataset", None)
     if ds is None or not squat_table.has_squat(ds):
@@ -185,7 +185,7 @@ def _factor_function(ship, ktab, kind, extrapolate):
     s = casadi.SX.sym("d_over_h")
     shift, s_e = 0.0, s
     if kind == "estimate":
-        from shallowmass.estimate import cb_shift, effective_d_over_h
+        from shallowmass.tables.estimate import cb_shift, effective_d_over_h
 
         shift = float(cb_shift(ship.C_b))
         s_e = effective_d_over_h(s, ship.C_b)  # paper eq. (3.9), in d/h: 0 stays 0

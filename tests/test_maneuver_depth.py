@@ -50,7 +50,7 @@ def _former_factor_function(ship, tab, extrapolate):
 
 def test_effective_d_over_h_is_the_shift_of_eq_3_9_written_in_s():
     # analytic: h_e/d = h/d - (C_b - pi/6)/2  <=>  d/h_e = s/(1 - shift s); deep stays 0 exactly
-    from shallowmass.estimate import effective_d_over_h, effective_h_over_d
+    from shallowmass.tables.estimate import effective_d_over_h, effective_h_over_d
 
     for cb in (0.45, math.pi / 6, 0.81, 1.0):
         assert effective_d_over_h(0.0, cb) == 0.0

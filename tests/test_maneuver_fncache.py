@@ -35,7 +35,7 @@ def hull_table(tmp_path):
 
 
 def test_squat_coefficients_come_with_the_cached_factor_function(cache, hull_table):
-    from shallowmass.squat_table import squat_coefficient
+    from shallowmass.tables.squat import squat_coefficient
 
     ship = load_ship("kvlcc2")
     built = MMGModel(ship, table=str(hull_table))  # miss: built and written
