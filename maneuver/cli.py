@@ -127,10 +127,10 @@ def _run(args):
     from .depth import parse_h_over_d
 
     if args.cmd == "scenarios":
-        from .scenarios import DEFAULT_DEPTHS, run_scenarios
+        from .scenarios import DEFAULT_H_OVER_D, run_scenarios
 
-        depths = DEFAULT_DEPTHS if args.h_over_d is None else parse_h_over_d(args.h_over_d)
-        rows = run_scenarios(args.out, ship=args.ship, depths=depths, rudder_deg=args.rudder, table=args.table,
+        hd = DEFAULT_H_OVER_D if args.h_over_d is None else parse_h_over_d(args.h_over_d)
+        rows = run_scenarios(args.out, ship=args.ship, h_over_d=hd, rudder_deg=args.rudder, table=args.table,
                              extrapolate=args.extrapolate, progress=lambda m: print(m, file=sys.stderr, flush=True))
         print(f"wrote {len(rows)} rows and plots to {args.out}")
         return 0

@@ -44,7 +44,8 @@ from .maneuvers import _turning, _zigzag
 from .model import MMGModel
 from .simulate import Integrators
 
-DEFAULT_DEPTHS = (math.inf, 5.0, 3.0, 2.0, 1.5, 1.3, 1.2)
+DEFAULT_H_OVER_D = (math.inf, 5.0, 3.0, 2.0, 1.5, 1.3, 1.2)  # water depth / draught [-]
+DEFAULT_DEPTHS = DEFAULT_H_OVER_D  # former name (the values are ratios, not depths)
 TURNING_KEYS = ("advance_L", "transfer_L", "tactical_diameter_L", "steady_turning_diameter_L", "speed_loss",
                 "max_sinkage_m", "max_trim_rad", "max_bow_sinkage_m", "min_ukc_m", "min_ukc_over_d")
 ZIGZAG_KEYS = ("first_overshoot_deg", "second_overshoot_deg", "first_overshoot_time", "second_overshoot_time")
@@ -78,8 +79,9 @@ def configurations(sets=None) -> list[tuple[str, str]]:
     return out
 
 
-def run_scenarios(out_dir, *, ship="kvlcc2", depths=DEFAULT_DEPTHS, rudder_deg=35.0, zigzag_angles=(10.0, 20.0),
-                  table=None, extrapolate=False, plots=True, sets=None, progress=None) -> list[dict]:
+def run_scenarios(out_dir, *, ship="kvlcc2", h_over_d=DEFAULT_H_OVER_D, rudder_deg=35.0,
+                  zigzag_angles=(10.0, 20.0), table=None, extrapolate=False, plots=True, sets=None, progress=None,
+                  depths=None) -> list[dict]:
     """Run the depth-sensitivity study and write its files (module docstring) to ``out_dir``.
 
     Parameters
@@ -88,7 +90,7 @@ def run_scenarios(out_dir, *, ship="kvlcc2", depths=DEFAULT_DEPTHS, rudder_deg=3
         Output directory (created).
     ship : str or Ship
         Ship name or TOML file.
-    depths : sequence of float
+    h_over_d : sequence of float
         Water depth over draught h/d [-] of the study (> 1; ``math.inf`` = deep water);
         every one is checked for every model before the first run.
     rudder_deg : float
@@ -105,6 +107,8 @@ def run_scenarios(out_dir, *, ship="kvlcc2", depths=DEFAULT_DEPTHS, rudder_deg=3
         Correction sets (:func:`configurations`).
     progress : callable, optional
         Called with a text naming each configuration as it starts (the CLI prints it).
+    depths : sequence of float, optional
+        Deprecated name of ``h_over_d`` [-] (the values are ratios, not depths in metres).
 
     Returns
     -------
@@ -116,8 +120,21 @@ def run_scenarios(out_dir, *, ship="kvlcc2", depths=DEFAULT_DEPTHS, rudder_deg=3
     Raises
     ------
     InputError
-        A bad ship, set, table or depth (before any run).
+        A bad ship, set, table or depth (before any run), or both ``h_over_d`` and
+        ``depths`` given.
+
+    Warns
+    -----
+    DeprecationWarning
+        ``depths=`` given.
     """
+    if depths is not None:
+        if h_over_d is not DEFAULT_H_OVER_D:
+            raise InputError("give h_over_d= only (depths= is its deprecated name), not both")
+        warnings.warn("run_scenarios(depths=...) is deprecated; use h_over_d=... (the values are h/d ratios)",
+                      DeprecationWarning, stacklevel=2)
+        h_over_d = depths
+    depths = tuple(h_over_d)
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     configs = configurations(sets)

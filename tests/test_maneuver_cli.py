@@ -62,7 +62,7 @@ def test_bad_input_exit_status_of_the_process():
 def test_scenarios_writer(tmp_path):
     from maneuver.scenarios import configurations
 
-    rows = run_scenarios(tmp_path, depths=(math.inf, 1.5), zigzag_angles=(10.0,))
+    rows = run_scenarios(tmp_path, h_over_d=(math.inf, 1.5), zigzag_angles=(10.0,))
     with open(tmp_path / "scenarios.csv") as fh:
         table = list(csv.DictReader(line for line in fh if not line.startswith("#")))
     configs = configurations()

@@ -208,3 +208,15 @@ def test_deprecated_check_depth_names_still_answer():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert shallow.check_h_over_d("taimuri2020", 1.5) == 1.5
+
+
+def test_run_scenarios_takes_h_over_d_and_the_deprecated_depths(tmp_path):
+    from maneuver.scenarios import run_scenarios
+
+    kw = {"zigzag_angles": (10.0,), "plots": False, "sets": ("taimuri2020",)}
+    rows = run_scenarios(tmp_path / "a", h_over_d=(1.5,), **kw)
+    with pytest.warns(DeprecationWarning, match="h_over_d"):
+        old = run_scenarios(tmp_path / "b", depths=(1.5,), **kw)
+    assert old == rows and {r["h_over_d"] for r in rows} == {1.5}
+    with pytest.raises(InputError, match="not both"):
+        run_scenarios(tmp_path / "c", h_over_d=(2.0,), depths=(1.5,), **kw)
