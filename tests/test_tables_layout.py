@@ -88,9 +88,12 @@ def test_old_import_paths_are_the_same_modules():
 
 
 def test_package_import_is_light():
-    # what maneuver's start-up relies on: DEFAULT_TABLE without xarray
+    # what maneuver's start-up relies on: DEFAULT_TABLE without xarray; and the one
+    # Hermite (shallowmass.tables.interpolation.hermite_segment) usable by any package
+    # at the cost of numpy alone
     code = ("import sys, shallowmass.tables as t; t.DEFAULT_TABLE.exists() or sys.exit(3); "
-            "sys.exit(2 if [m for m in ('xarray', 'scipy', 'numba') if m in sys.modules] else 0)")
+            "from shallowmass.tables.interpolation import hermite_segment; "
+            "sys.exit(2 if [m for m in ('xarray', 'scipy', 'numba', 'casadi') if m in sys.modules] else 0)")
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
 
 

@@ -102,21 +102,24 @@ def _estimate(args, table, L, B, d, Cb, depth):
 
 
 def run(args):
-    """Run ``shallowmass estimate`` for the parsed arguments.
+    """Print a ship's factors from the charts, compare them with the BEM, or write a hull table.
 
     Parameters
     ----------
     args : argparse.Namespace
+        The options of ``shallowmass estimate`` (--L/--B/--d/--Cb/--depth, or a hull:
+        --mesh, --offsets, --kvlcc2-like; --direct, --write-hull-table, --json).
 
     Returns
     -------
     int
-        The exit status (0: success).
+        0 once the result is printed or the hull table written.
 
     Raises
     ------
     InputError
-        For bad arguments (the CLI turns it into one line and exit 2).
+        For a missing dimension without a hull, --direct/--write-hull-table without one, or
+        a ship outside the chart without --extrapolate (the CLI prints one line, exit 2).
     """
     from ..errors import InputError
     from ..tables.ktable import load_table

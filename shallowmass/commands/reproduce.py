@@ -21,17 +21,17 @@ def register(subparsers):
 
 
 def run(args):
-    """Run ``shallowmass reproduce`` for the parsed arguments.
+    """Recompute the registered figures into --out, one progress line each.
 
     Parameters
     ----------
     args : argparse.Namespace
+        --out (the directory) and --figures (names; default all).
 
     Returns
     -------
     int
-        The exit status (0: success); errors propagate as shallowmass errors, which the
-        CLI turns into one line and exit 2.
+        0 once every figure's CSV and PNG are written.
     """
     from ..paper.reproduce import reproduce
 

@@ -51,21 +51,23 @@ def register(subparsers):
 
 
 def run(args):
-    """Run ``shallowmass table`` for the parsed arguments.
+    """Solve the sweep (or read the paper's CSV) and write the table file and its CSV.
 
     Parameters
     ----------
     args : argparse.Namespace
+        The options of ``shallowmass table`` (--out, --csv, the grid, --resolution,
+        --workers, --scheduler, --cache, --from-paper).
 
     Returns
     -------
     int
-        The exit status (0: success).
+        0 once the netCDF (and CSV) are written.
 
     Raises
     ------
     InputError
-        For bad arguments (the CLI turns it into one line and exit 2).
+        For an unwritable --out or --csv (checked before any solve) or a bad grid.
     """
     from ..fileio import check_writable
     from ..tables.ktable import KTable

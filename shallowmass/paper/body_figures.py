@@ -279,6 +279,20 @@ def _fig6_convergence(out_dir, levels):
     return [csv_path, png_path]
 
 
+def _curve_figure(out_dir, stem, bodies, h_values, resolution, modes, title, paper_points, note):
+    """CSV and PNG of the factors of ``bodies`` {label: (a, b, c) [m]} against d/h."""
+    os.makedirs(out_dir, exist_ok=True)
+    rows = []
+    for label, axes in bodies.items():
+        deep, sols = _solve_curve(*axes, h_values, resolution)
+        rows += _curve_rows(label, deep, sols)
+    csv_path = os.path.join(out_dir, f"{stem}.csv")
+    write_text_atomic(csv_path, _csv_text(CURVE_HEADER, rows))
+    png_path = os.path.join(out_dir, f"{stem}.png")
+    _plot_curves([r for r in rows if r[2] in modes], title, png_path, paper_points=paper_points, note=note)
+    return [csv_path, png_path]
+
+
 @figure("fig7")
 def reproduce_fig7(out_dir, h_values=CURVE_H_OVER_D, resolution=FIGURE_RESOLUTION):
     """Fig. 7, the sphere a = b = c = 1 m: k11 (= k22), k33, k55, k66 vs d/h at both limits.
@@ -286,6 +300,7 @@ def reproduce_fig7(out_dir, h_values=CURVE_H_OVER_D, resolution=FIGURE_RESOLUTIO
     Parameters
     ----------
     out_dir : str or path-like
+        Output directory (created if missing).
     h_values : sequence of float
         Depth/draft [-] of the curve.
     resolution : str or int
@@ -296,19 +311,12 @@ def reproduce_fig7(out_dir, h_values=CURVE_H_OVER_D, resolution=FIGURE_RESOLUTIO
     list of str
         [CSV, PNG].
     """
-    os.makedirs(out_dir, exist_ok=True)
-    deep, sols = _solve_curve(1.0, 1.0, 1.0, h_values, resolution)
-    rows = _curve_rows("sphere", deep, sols)
-    csv_path = os.path.join(out_dir, "fig7_sphere.csv")
-    write_text_atomic(csv_path, _csv_text(CURVE_HEADER, rows))
-    png_path = os.path.join(out_dir, "fig7_sphere.png")
     # the sphere (L/B = 1) is no node of the Fig. 10 charts, and the paper's Fig. 7 curves
     # are not transcribed: its only sphere numbers are the deep-water mu33 of Fig. 6
-    _plot_curves([r for r in rows if r[2] in ("k11", "k33", "k55")],
-                 "Fig. 7: shallow-water factors of a floating sphere", png_path,
-                 note=C1_ZERO_NOTE + ". The paper's Fig. 7 curves are not transcribed (no paper values here); "
-                      "its deep-water sphere mu33 (0.486 K = inf, 0.825 K = 0) are in fig6_sphere_heave.")
-    return [csv_path, png_path]
+    return _curve_figure(out_dir, "fig7_sphere", {"sphere": (1.0, 1.0, 1.0)}, h_values, resolution,
+                         ("k11", "k33", "k55"), "Fig. 7: shallow-water factors of a floating sphere", None,
+                         C1_ZERO_NOTE + ". The paper's Fig. 7 curves are not transcribed (no paper values here); "
+                         "its deep-water sphere mu33 (0.486 K = inf, 0.825 K = 0) are in fig6_sphere_heave.")
 
 
 @figure("fig9")
@@ -317,33 +325,21 @@ def reproduce_fig9(out_dir, h_values=CURVE_H_OVER_D, resolution=FIGURE_RESOLUTIO
 
     Parameters
     ----------
-    out_dir : str or path-like
-    h_values : sequence of float
-        Depth/draft [-] of the curves.
-    resolution : str or int
-        As ``solve_ellipsoid``.
+    out_dir, h_values, resolution
+        As :func:`reproduce_fig7`.
 
     Returns
     -------
     list of str
         [CSV, PNG].
     """
-    os.makedirs(out_dir, exist_ok=True)
-    rows = []
-    for a in (5.0, 10.0):
-        deep, sols = _solve_curve(a, 1.25, 1.0, h_values, resolution)
-        rows += _curve_rows(f"a={a:g}", deep, sols)
-    csv_path = os.path.join(out_dir, "fig9_ellipsoids.csv")
-    write_text_atomic(csv_path, _csv_text(CURVE_HEADER, rows))
-    png_path = os.path.join(out_dir, "fig9_ellipsoids.png")
     # a = 5 and 10 with b = 1.25, c = 1 are the Fig. 10 nodes L/B = 4 and 8 at B/d = 2.5:
     # the paper's tabulated values of those charts are its values of these bodies
     paper = _paper_fig10_points({"a=5": (4.0, 2.5), "a=10": (8.0, 2.5)})
-    _plot_curves([r for r in rows if r[2] in ("k22", "k33", "k66")],
-                 "Fig. 9: ellipsoids a = 5, 10; b = 1.25; c = 1", png_path, paper_points=paper,
-                 note=C1_ZERO_NOTE + ". Crosses: the paper's Fig. 10 values of the same bodies "
-                      "(L/B = 4, 8; B/d = 2.5).")
-    return [csv_path, png_path]
+    return _curve_figure(out_dir, "fig9_ellipsoids", {"a=5": (5.0, 1.25, 1.0), "a=10": (10.0, 1.25, 1.0)},
+                         h_values, resolution, ("k22", "k33", "k66"), "Fig. 9: ellipsoids a = 5, 10; b = 1.25; c = 1",
+                         paper, C1_ZERO_NOTE + ". Crosses: the paper's Fig. 10 values of the same bodies "
+                         "(L/B = 4, 8; B/d = 2.5).")
 
 
 def comparison_rows(table: KTable | None = None, paper: KTable | None = None):

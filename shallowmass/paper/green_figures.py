@@ -55,6 +55,19 @@ FIG3 = {"h": 10.0, "Z": 1.0, "R_min": 0.1, "R_max": 20.0}
 FIG4 = {"h": 10.0, "R": 1.0, "Z_min": 0.0, "Z_max": 20.0}
 
 
+def _green_figure(out_dir, name, h, R, Z, xname, title):
+    """CSV and PNG of :func:`green_comparison` at depth h, points (R, Z) [m]; their paths."""
+    out_dir = _prepare(out_dir)
+    cols = green_comparison(h, R, Z)
+    csv_path = os.path.join(out_dir, f"{name}.csv")
+    png_path = os.path.join(out_dir, f"{name}.png")
+    write_csv_atomic(csv_path, cols, GREEN_COLUMNS)
+    from .plotting import plot_green_comparison
+
+    plot_green_comparison(cols, xname, title, png_path)
+    return [csv_path, png_path]
+
+
 @figure("fig3")
 def reproduce_fig3(out_dir, n=200):
     """Fig. 3: h = 10 m, Z = 1 m, R from 0.1 to 20 m: fig3.csv, fig3.png.
@@ -62,24 +75,18 @@ def reproduce_fig3(out_dir, n=200):
     Parameters
     ----------
     out_dir : str or path-like
+        Output directory (created if missing).
     n : int
-        Number of points.
+        Number of points along R.
 
     Returns
     -------
     list of str
         [CSV, PNG].
     """
-    out_dir = _prepare(out_dir)
     R = np.linspace(FIG3["R_min"], FIG3["R_max"], n)
-    cols = green_comparison(FIG3["h"], R, np.full_like(R, FIG3["Z"]))
-    csv_path = os.path.join(out_dir, "fig3.csv")
-    png_path = os.path.join(out_dir, "fig3.png")
-    write_csv_atomic(csv_path, cols, GREEN_COLUMNS)
-    from .plotting import plot_green_comparison
-
-    plot_green_comparison(cols, "R", "Fig. 3: f, f1, f2 and derivatives (Z = 1 m, h = 10 m)", png_path)
-    return [csv_path, png_path]
+    return _green_figure(out_dir, "fig3", FIG3["h"], R, np.full_like(R, FIG3["Z"]), "R",
+                         "Fig. 3: f, f1, f2 and derivatives (Z = 1 m, h = 10 m)")
 
 
 @figure("fig4")
@@ -88,23 +95,14 @@ def reproduce_fig4(out_dir, n=201):
 
     Parameters
     ----------
-    out_dir : str or path-like
-    n : int
-        Number of points.
+    out_dir, n
+        As :func:`reproduce_fig3` (n points along Z).
 
     Returns
     -------
     list of str
         [CSV, PNG].
     """
-    out_dir = _prepare(out_dir)
     Z = np.linspace(FIG4["Z_min"], FIG4["Z_max"], n)
-    cols = green_comparison(FIG4["h"], np.full_like(Z, FIG4["R"]), Z)
-    csv_path = os.path.join(out_dir, "fig4.csv")
-    png_path = os.path.join(out_dir, "fig4.png")
-    write_csv_atomic(csv_path, cols, GREEN_COLUMNS)
-    from .plotting import plot_green_comparison
-
-    plot_green_comparison(cols, "Z", "Fig. 4: f, f1, f2 and derivatives (R = 1 m, h = 10 m)", png_path)
-    return [csv_path, png_path]
-
+    return _green_figure(out_dir, "fig4", FIG4["h"], np.full_like(Z, FIG4["R"]), Z, "Z",
+                         "Fig. 4: f, f1, f2 and derivatives (R = 1 m, h = 10 m)")
