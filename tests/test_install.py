@@ -53,10 +53,10 @@ def test_missing_optional_extra_stays_an_input_error(monkeypatch, tmp_path, caps
 def test_maneuver_import_failure_is_internal_error(monkeypatch, capsys):
     from maneuver.cli import main as maneuver_main
 
-    monkeypatch.setitem(sys.modules, "maneuver.scenarios", None)
+    monkeypatch.setitem(sys.modules, "maneuver.maneuvers", None)
     assert maneuver_main(["turning", "--h-over-d", "inf"]) == 1
     err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and "internal error" in err and "maneuver.scenarios" in err
+    assert len(err.splitlines()) == 1 and "internal error" in err and "maneuver.maneuvers" in err
 
 
 def test_shadowing_leftover_folder_is_named(monkeypatch, tmp_path):
