@@ -2,6 +2,7 @@
 
     python3 benchmarks/bench_startup.py [--baseline REV] [--repeat 5] [--only solve|turning]
     python3 benchmarks/bench_startup.py --turning [--turning-baseline REV] [--repeat 9]
+                                        [--no-cold] [--breakdown]
 
 The baseline is checked out with ``git worktree add`` into a temporary directory (removed
 afterwards). Each command runs as a fresh process, as the console script would
@@ -15,6 +16,15 @@ load hits both alike; reported are the median and the minimum wall time, the CPU
 kernels (the baseline's cache lives in its package folders, the new code's in
 $SHALLOWMASS_CACHE, both emptied first).
 
+``solve`` runs in three variants: "old" (the baseline), "numba" (this tree,
+``--backend numba``) and "new" (this tree as a user runs it: ``--backend auto``, which is
+the numpy assembly for this case). Python's bytecode of both trees is compiled once
+beforehand into a private PYTHONPYCACHEPREFIX, as ``pip install`` does, so that no run
+pays for compiling the sources (the environment may set PYTHONDONTWRITEBYTECODE).
+``--breakdown`` then shows where the time of the "new" run goes: the interpreter and
+numpy floors, the import self-times per package (``python -X importtime``) and the
+solver's own phase timings.
+
 Figures go to docs/architecture.md ("Start-up"); the machine load at the time is printed
 with them (2 cores shared with other jobs make absolute seconds noisy; the ratio is what
 the script is for).
@@ -22,6 +32,7 @@ the script is for).
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import pathlib
 import resource
@@ -44,20 +55,76 @@ COMMANDS = {
 _LAUNCH = "import sys; from {pkg}.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
-def _run(tree, cache, name, cwd):
+#: extra arguments of the variants of a command on this tree (the baseline gets none)
+VARIANTS = {"solve": {"numba": ["--backend", "numba"], "new": []}, "turning": {"new": []}}
+
+
+def _env(tree, cache, pycache):
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "PYTHONDONTWRITEBYTECODE")}
+    env.update(PYTHONPATH=str(tree), SHALLOWMASS_CACHE=str(cache), MPLBACKEND="Agg",
+               PYTHONPYCACHEPREFIX=str(pycache))
+    return env
+
+
+def _run(tree, cache, name, cwd, pycache, extra=(), python_args=()):
     pkg, argv = COMMANDS[name]
-    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR",)}
-    env.update(PYTHONPATH=str(tree), SHALLOWMASS_CACHE=str(cache), MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1")
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-c", _LAUNCH.format(pkg=pkg), *argv], cwd=cwd, env=env,
-                          capture_output=True, text=True)
+    proc = subprocess.run([sys.executable, *python_args, "-c", _LAUNCH.format(pkg=pkg), *argv, *extra], cwd=cwd,
+                          env=_env(tree, cache, pycache), capture_output=True, text=True)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
         raise SystemExit(f"{name} in {tree} failed ({proc.returncode}):\n{proc.stderr[-3000:]}")
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return wall, cpu
+    return wall, cpu, proc
+
+
+def _compile_bytecode(tree, pycache):
+    """Bytecode of the tree's packages, as pip writes it at install time."""
+    env = dict(os.environ, PYTHONPYCACHEPREFIX=str(pycache))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    dirs = [str(p) for p in (pathlib.Path(tree) / d for d in ("shallowmass", "maneuver", "envs")) if p.is_dir()]
+    subprocess.run([sys.executable, "-m", "compileall", "-q", *dirs], env=env, check=True)
+
+
+def _floor(code, cwd, pycache):
+    """Median wall time [s] of ``python -c code`` (3 runs): the interpreter's own floor."""
+    env = _env(ROOT, cwd, pycache)
+    walls = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", code], cwd=cwd, env=env, check=True)
+        walls.append(time.perf_counter() - t0)
+    return statistics.median(walls)
+
+
+def _breakdown(cache, cwd, pycache):
+    """Where the time of one warm ``solve`` run of this tree goes (printed)."""
+    print("\nbreakdown of the 'new' solve run (warm):")
+    print(f"  python -c pass        {_floor('pass', cwd, pycache):6.3f} s (interpreter start, site)")
+    print(f"  python -c import numpy {_floor('import numpy', cwd, pycache):5.3f} s")
+    _, _, proc = _run(ROOT, cache, "solve", cwd, pycache, python_args=("-X", "importtime"))
+    self_us = {}
+    for line in proc.stderr.splitlines():
+        if not line.startswith("import time:") or "|" not in line:
+            continue
+        parts = line.split("|")
+        try:
+            own = int(parts[0].split(":")[1])
+        except ValueError:
+            continue  # the header line
+        top = parts[2].strip().split(".")[0]
+        self_us[top] = self_us.get(top, 0) + own
+    total = sum(self_us.values())
+    print(f"  imports (self time, python -X importtime): {total / 1e6:.3f} s, largest:")
+    for top, us in sorted(self_us.items(), key=lambda kv: -kv[1])[:8]:
+        print(f"    {top:<22} {us / 1e6:6.3f} s")
+    _, _, proc = _run(ROOT, cache, "solve", cwd, pycache, extra=("--json",))
+    result = json.loads(proc.stdout)
+    t = result["timings"]
+    print(f"  solver phases ({result['settings']['backend']} back end): " +
+          ", ".join(f"{k} {v:.3f}" for k, v in t.items()) + " s")
 
 
 def _empty_numba_caches(tree, cache):
@@ -151,6 +218,8 @@ def main(argv=None):
     ap.add_argument("--turning", action="store_true",
                     help="only `maneuver turning` from bytecode against --turning-baseline (turning_startup)")
     ap.add_argument("--turning-baseline", default=TURNING_BASELINE, help="baseline of --turning (default %(default)s)")
+    ap.add_argument("--breakdown", action="store_true",
+                    help="also show where the time of the new solve run goes (imports, solver phases)")
     args = ap.parse_args(argv)
     if args.turning:
         turning_startup(args.turning_baseline, max(args.repeat, 1))
@@ -160,43 +229,52 @@ def main(argv=None):
     old_tree = work / "baseline"
     subprocess.run(["git", "worktree", "add", "--detach", "--quiet", str(old_tree), args.baseline], cwd=ROOT,
                    check=True)
-    trees = {"old": old_tree, "new": ROOT}
-    caches = {"old": work / "cache-old", "new": work / "cache-new"}
     cwd = work / "cwd"
     cwd.mkdir()
+    pycache = {"old": work / "pyc-old", "new": work / "pyc-new"}
     rows = []
     try:
+        for tag, tree in (("old", old_tree), ("new", ROOT)):
+            _compile_bytecode(tree, pycache[tag])
         print(f"baseline {args.baseline} vs {ROOT} (load average {os.getloadavg()[0]:.1f} on "
               f"{os.cpu_count()} CPUs)", flush=True)
         for name in names:
+            variants = [("old", old_tree, "old", ())] + [
+                (tag, ROOT, "new", tuple(extra)) for tag, extra in VARIANTS[name].items()]
+            caches = {tag: work / f"cache-{tag}" for tag, *_ in variants}
             cold = {}
-            if not args.no_cold:
-                for tag in ("old", "new"):
-                    _empty_numba_caches(trees[tag] if tag == "old" else work / "none", caches[tag])
-                    cold[tag] = _run(trees[tag], caches[tag], name, cwd)
-            else:
-                for tag in ("old", "new"):  # fill the caches
-                    _run(trees[tag], caches[tag], name, cwd)
-            warm = {"old": [], "new": []}
+            for tag, tree, pyc, extra in variants:
+                if not args.no_cold:
+                    _empty_numba_caches(tree if tag == "old" else work / "none", caches[tag])
+                cold[tag] = _run(tree, caches[tag], name, cwd, pycache[pyc], extra)[:2]  # or: fill the cache
+            warm = {tag: [] for tag, *_ in variants}
             for _ in range(args.repeat):
-                for tag in ("old", "new"):
-                    warm[tag].append(_run(trees[tag], caches[tag], name, cwd))
-            rows.append((name, cold, warm))
+                for tag, tree, pyc, extra in variants:
+                    warm[tag].append(_run(tree, caches[tag], name, cwd, pycache[pyc], extra)[:2])
+            rows.append((name, cold if not args.no_cold else {}, warm))
+            if args.breakdown and name == "solve":
+                _breakdown(caches["new"], cwd, pycache["new"])
     finally:
         subprocess.run(["git", "worktree", "remove", "--force", str(old_tree)], cwd=ROOT, check=False)
         shutil.rmtree(work, ignore_errors=True)
-    print(f"\n{'command':<9} {'tree':<4} {'warm median':>11} {'warm min':>9} {'CPU median':>10} {'cold':>7}"
+    print(f"\n{'command':<9} {'variant':<7} {'warm median':>11} {'warm min':>9} {'CPU median':>10} {'cold':>7}"
           f" {'cold CPU':>8}")
     for name, cold, warm in rows:
         med = {}
-        for tag in ("old", "new"):
+        for tag in warm:
             walls = [w for w, _ in warm[tag]]
             cpus = [c for _, c in warm[tag]]
             med[tag] = statistics.median(walls)
             ctxt = f"{cold[tag][0]:7.2f} {cold[tag][1]:8.2f}" if cold else f"{'-':>7} {'-':>8}"
-            print(f"{name:<9} {tag:<4} {med[tag]:10.2f}s {min(walls):8.2f}s {statistics.median(cpus):9.2f}s {ctxt}")
-        ratio_cold = f", cold {cold['old'][0] / cold['new'][0]:.2f}x" if cold else ""
-        print(f"{name:<9} old/new warm median {med['old'] / med['new']:.2f}x{ratio_cold}")
+            print(f"{name:<9} {tag:<7} {med[tag]:10.2f}s {min(walls):8.2f}s {statistics.median(cpus):9.2f}s {ctxt}")
+        for tag in warm:
+            if tag == "old":
+                continue
+            ratio_cold = f", cold {cold['old'][0] / cold[tag][0]:.2f}x" if cold else ""
+            print(f"{name:<9} old/{tag} warm median {med['old'] / med[tag]:.2f}x{ratio_cold}")
+        if "numba" in warm:
+            ratio_cold = f", cold {cold['numba'][0] / cold['new'][0]:.2f}x" if cold else ""
+            print(f"{name:<9} numba/new warm median {med['numba'] / med['new']:.2f}x{ratio_cold}")
     print(f"(load average at the end {os.getloadavg()[0]:.1f})")
 
 

@@ -19,6 +19,8 @@ with the numba back end to rounding (~1e-13 relative: tests/test_bem_backend.py)
 from __future__ import annotations
 
 import math
+import os
+import threading
 
 import numpy as np
 
@@ -30,16 +32,52 @@ BLOCK = 1 << 16
 _G = 1.0 / math.sqrt(3.0)
 
 
-def _tri_solid_angle(ax, ay, az, bx, by, bz, cx, cy, cz):
-    """Signed solid angle of the triangles (a, b, c) seen from the origin (arrays), the
-    formula of Van Oosterom & Strackee (1983) as in panels._tri_solid_angle."""
-    la = np.sqrt(ax * ax + ay * ay + az * az)
-    lb = np.sqrt(bx * bx + by * by + bz * bz)
-    lc = np.sqrt(cx * cx + cy * cy + cz * cz)
+def _tri_solid_angle(a, b, c, la, lb, lc):
+    """Signed solid angle of the triangles (a, b, c) seen from the origin: a, b, c the
+    (x, y, z) arrays of the corners relative to P, la, lb, lc their lengths; the formula
+    of Van Oosterom & Strackee (1983), as panels._tri_solid_angle."""
+    ax, ay, az = a
+    bx, by, bz = b
+    cx, cy, cz = c
     trip = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx)
     den = la * lb * lc + (ax * bx + ay * by + az * bz) * lc + (ax * cx + ay * cy + az * cz) * lb \
         + (bx * cx + by * cy + bz * cz) * la
     return -2.0 * np.arctan2(trip, den)
+
+
+def _panel_exact(p, v, n, c, diam, in_plane):
+    """:func:`panel_exact` on 1-D component arrays: p, n, c (x, y, z) tuples, v four
+    corner tuples. The corner distances |v_k − P| are computed once and shared by the
+    edges and the solid angle (the numba kernel computes the same values twice)."""
+    px, py, pz = p
+    nx, ny, nz = n
+    z = np.where(in_plane, 0.0, nx * (px - c[0]) + ny * (py - c[1]) + nz * (pz - c[2]))
+    d = [(vk[0] - px, vk[1] - py, vk[2] - pz) for vk in v]
+    r = [np.sqrt(dx * dx + dy * dy + dz * dz) for dx, dy, dz in d]
+    src = np.zeros(px.shape)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for k in range(4):
+            a, b = v[k], v[(k + 1) % 4]
+            ex = b[0] - a[0]
+            ey = b[1] - a[1]
+            ez = b[2] - a[2]
+            s = np.sqrt(ex * ex + ey * ey + ez * ez)
+            mx = (ey * nz - ez * ny) / s
+            my = (ez * nx - ex * nz) / s
+            mz = (ex * ny - ey * nx) / s
+            dax, day, daz = d[k]
+            delta = mx * dax + my * day + mz * daz
+            rs = r[k] + r[(k + 1) % 4]
+            den = rs - s
+            # a repeated corner (s = 0) and P on the edge itself (δ = 0) add nothing
+            keep = (s != 0.0) & (den > 1e-14 * rs)
+            src += np.where(keep, delta * np.log((rs + s) / den), 0.0)
+    om = _tri_solid_angle(d[0], d[1], d[2], r[0], r[1], r[2])
+    quad = (v[3][0] != v[2][0]) | (v[3][1] != v[2][1]) | (v[3][2] != v[2][2])
+    om = om + np.where(quad, _tri_solid_angle(d[0], d[2], d[3], r[0], r[2], r[3]), 0.0)
+    # a point (numerically) in the plane of another panel lies outside it: Ω = 0
+    om = np.where((np.abs(z) < 1e-12 * diam) | in_plane, 0.0, om)
+    return np.where(in_plane, src, src - np.abs(z) * np.abs(om)), om
 
 
 def panel_exact(p, v, n, c, diam, in_plane):
@@ -65,46 +103,53 @@ def panel_exact(p, v, n, c, diam, in_plane):
     D : numpy.ndarray, shape (M,)
         ∫ ∂/∂n_Q (1/|P − Q|) dS, the signed solid angle [-].
     """
-    px, py, pz = p[:, 0], p[:, 1], p[:, 2]
-    nx, ny, nz = n[:, 0], n[:, 1], n[:, 2]
-    z = np.where(in_plane, 0.0, nx * (px - c[:, 0]) + ny * (py - c[:, 1]) + nz * (pz - c[:, 2]))
-    src = np.zeros(len(p))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for k in range(4):
-            a = v[:, k]
-            b = v[:, (k + 1) % 4]
-            ex = b[:, 0] - a[:, 0]
-            ey = b[:, 1] - a[:, 1]
-            ez = b[:, 2] - a[:, 2]
-            s = np.sqrt(ex * ex + ey * ey + ez * ez)
-            mx = (ey * nz - ez * ny) / s
-            my = (ez * nx - ex * nz) / s
-            mz = (ex * ny - ey * nx) / s
-            dax = a[:, 0] - px
-            day = a[:, 1] - py
-            daz = a[:, 2] - pz
-            delta = mx * dax + my * day + mz * daz
-            ra = np.sqrt(dax * dax + day * day + daz * daz)
-            dbx = b[:, 0] - px
-            dby = b[:, 1] - py
-            dbz = b[:, 2] - pz
-            rb = np.sqrt(dbx * dbx + dby * dby + dbz * dbz)
-            den = ra + rb - s
-            # a repeated corner (s = 0) and P on the edge itself (δ = 0) add nothing
-            keep = (s != 0.0) & (den > 1e-14 * (ra + rb))
-            src += np.where(keep, delta * np.log((ra + rb + s) / den), 0.0)
-    d0 = v[:, 0] - p
-    d1 = v[:, 1] - p
-    d2 = v[:, 2] - p
-    d3 = v[:, 3] - p
-    om = _tri_solid_angle(d0[:, 0], d0[:, 1], d0[:, 2], d1[:, 0], d1[:, 1], d1[:, 2],
-                          d2[:, 0], d2[:, 1], d2[:, 2])
-    quad = ~np.all(v[:, 3] == v[:, 2], axis=1)
-    om = om + np.where(quad, _tri_solid_angle(d0[:, 0], d0[:, 1], d0[:, 2], d2[:, 0], d2[:, 1], d2[:, 2],
-                                              d3[:, 0], d3[:, 1], d3[:, 2]), 0.0)
-    # a point (numerically) in the plane of another panel lies outside it: Ω = 0
-    om = np.where((np.abs(z) < 1e-12 * diam) | in_plane, 0.0, om)
-    return np.where(in_plane, src, src - np.abs(z) * np.abs(om)), om
+    def soa(x):
+        return tuple(np.ascontiguousarray(x[:, k]) for k in range(3))
+
+    return _panel_exact(soa(p), [soa(v[:, k]) for k in range(4)], soa(n), soa(c), diam,
+                        np.asarray(in_plane, bool))
+
+
+def _workers():
+    """Threads of the numpy back end: the CPUs this process may use (numpy releases the
+    GIL in its array loops; numba's parallel loops use the same number by default)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _parallel(fn, tasks, workers=None):
+    """Run fn(task) for every task on ``workers`` threads (tasks write disjoint parts of
+    the outputs); the first exception is re-raised."""
+    tasks = list(tasks)
+    workers = min(workers or _workers(), len(tasks))
+    if workers <= 1:
+        for t in tasks:
+            fn(t)
+        return
+    lock = threading.Lock()
+    it = iter(tasks)
+    errors = []
+
+    def run():
+        while not errors:
+            with lock:
+                t = next(it, None)
+            if t is None:
+                return
+            try:
+                fn(t)
+            except Exception as exc:  # noqa: BLE001  (re-raised in the caller's thread)
+                errors.append(exc)
+
+    threads = [threading.Thread(target=run, daemon=True) for _ in range(workers)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    if errors:
+        raise errors[0]
 
 
 def image_panels(corners, normals, centroids, gpts, transform):
@@ -165,64 +210,83 @@ def assemble_rankine(points, corners, normals, centroids, areas, diams, gpts, gw
     -------
     None
     """
-    n = points.shape[0]
-    rows = max(1, BLOCK // max(n, 1))
     lim2 = (mid * mid) * diams * diams
     lim1 = (near * near) * diams * diams
-    for t, tr in enumerate(transforms):
-        ident = bool(tr[0] == 1.0 and tr[1] == 1.0 and tr[2] == 1.0 and tr[3] == 0.0)
-        ic, nrm, cen, igp = image_panels(corners, normals, centroids, gpts, tr)
-        # columns as contiguous 1-D arrays: the gathers below read small arrays
-        cx, cy, cz = (np.ascontiguousarray(cen[:, k]) for k in range(3))
-        nx, ny, nz = (np.ascontiguousarray(nrm[:, k]) for k in range(3))
-        gq = [[np.ascontiguousarray(igp[:, k, c]) for c in range(3)] for k in range(4)]
-        gw = [np.ascontiguousarray(gwts[:, k]) for k in range(4)]
-        VSt = VS[t].reshape(-1)
-        VDt = VD[t].reshape(-1)
-        for i0 in range(0, n, rows):
-            i1 = min(n, i0 + rows)
-            px, py, pz = points[i0:i1, 0, None], points[i0:i1, 1, None], points[i0:i1, 2, None]
-            dx = px - cx
-            dy = py - cy
-            dz = pz - cz
-            r2 = dx * dx + dy * dy + dz * dz
-            with np.errstate(divide="ignore", invalid="ignore"):
-                r = np.sqrt(r2)
-                VS[t, i0:i1] = areas / r
-                VD[t, i0:i1] = areas * (nx * dx + ny * dy + nz * dz) / (r2 * r)
-            close = np.flatnonzero(r2 < lim2)  # mid and near pairs of the block
-            if not close.size:
-                continue
-            ii, jj = np.divmod(close, n)
-            ii += i0
-            r2c = r2.reshape(-1)[close]
-            selfp = (ii == jj) if ident else np.zeros(close.size, bool)
-            gauss = (r2c >= lim1[jj]) & ~selfp
-            gi, gj = ii[gauss], jj[gauss]
-            if gi.size:
-                qx, qy, qz = points[gi, 0], points[gi, 1], points[gi, 2]
-                mx, my, mz = nx[gj], ny[gj], nz[gj]
-                s = np.zeros(gi.size)
-                d = np.zeros(gi.size)
-                for k in range(4):
-                    ex = qx - gq[k][0][gj]
-                    ey = qy - gq[k][1][gj]
-                    ez = qz - gq[k][2][gj]
-                    q2 = ex * ex + ey * ey + ez * ez
-                    qq = np.sqrt(q2)
-                    w = gw[k][gj]
-                    s += w / qq
-                    d += w * (mx * ex + my * ey + mz * ez) / (q2 * qq)
-                flat = gi * n + gj
-                VSt[flat] = s
-                VDt[flat] = d
-            exact = ~gauss
-            if exact.any():
-                ei, ej = ii[exact], jj[exact]
-                s, d = panel_exact(points[ei], ic[ej], nrm[ej], cen[ej], diams[ej], selfp[exact])
-                flat = ei * n + ej
-                VSt[flat] = s
-                VDt[flat] = d
+
+    def one(t):
+        _rankine_image(t, transforms[t], points, corners, normals, centroids, areas, diams, gpts, gwts,
+                       lim1, lim2, VS, VD)
+
+    _parallel(one, range(len(transforms)))
+
+
+def _rankine_image(t, tr, points, corners, normals, centroids, areas, diams, gpts, gwts, lim1, lim2,
+                   VS, VD):
+    """Column t of :func:`assemble_rankine`: all pairs (i, j) for the image map ``tr``."""
+    n = points.shape[0]
+    rows = max(1, BLOCK // max(n, 1))
+    ident = bool(tr[0] == 1.0 and tr[1] == 1.0 and tr[2] == 1.0 and tr[3] == 0.0)
+    ic, nrm, cen, igp = image_panels(corners, normals, centroids, gpts, tr)
+    # columns as contiguous 1-D arrays: the gathers below read small arrays
+    cx, cy, cz = (np.ascontiguousarray(cen[:, k]) for k in range(3))
+    nx, ny, nz = (np.ascontiguousarray(nrm[:, k]) for k in range(3))
+    gq = [[np.ascontiguousarray(igp[:, k, c]) for c in range(3)] for k in range(4)]
+    gw = [np.ascontiguousarray(gwts[:, k]) for k in range(4)]
+    vq = [tuple(np.ascontiguousarray(ic[:, k, c]) for c in range(3)) for k in range(4)]
+    qx, qy, qz = (np.ascontiguousarray(points[:, k]) for k in range(3))
+    VSt = VS[t].reshape(-1)
+    VDt = VD[t].reshape(-1)
+    for i0 in range(0, n, rows):
+        i1 = min(n, i0 + rows)
+        dx = qx[i0:i1, None] - cx
+        dy = qy[i0:i1, None] - cy
+        dz = qz[i0:i1, None] - cz
+        r2 = dx * dx
+        r2 += dy * dy
+        r2 += dz * dz
+        num = nx * dx
+        num += ny * dy
+        num += nz * dz
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = np.sqrt(r2)
+            np.divide(areas, r, out=VS[t, i0:i1])
+            num *= areas
+            r *= r2
+            np.divide(num, r, out=VD[t, i0:i1])
+        close = np.flatnonzero(r2 < lim2)  # mid and near pairs of the block
+        if not close.size:
+            continue
+        ii, jj = np.divmod(close, n)
+        ii += i0
+        r2c = r2.reshape(-1)[close]
+        selfp = (ii == jj) if ident else np.zeros(close.size, bool)
+        gauss = (r2c >= lim1[jj]) & ~selfp
+        gi, gj = ii[gauss], jj[gauss]
+        if gi.size:
+            px, py, pz = qx[gi], qy[gi], qz[gi]
+            mx, my, mz = nx[gj], ny[gj], nz[gj]
+            s = np.zeros(gi.size)
+            d = np.zeros(gi.size)
+            for k in range(4):
+                ex = px - gq[k][0][gj]
+                ey = py - gq[k][1][gj]
+                ez = pz - gq[k][2][gj]
+                q2 = ex * ex + ey * ey + ez * ez
+                qq = np.sqrt(q2)
+                w = gw[k][gj]
+                s += w / qq
+                d += w * (mx * ex + my * ey + mz * ez) / (q2 * qq)
+            flat = gi * n + gj
+            VSt[flat] = s
+            VDt[flat] = d
+        exact = ~gauss
+        if exact.any():
+            ei, ej = ii[exact], jj[exact]
+            s, d = _panel_exact((qx[ei], qy[ei], qz[ei]), [tuple(c[ej] for c in vk) for vk in vq],
+                                (nx[ej], ny[ej], nz[ej]), (cx[ej], cy[ej], cz[ej]), diams[ej], selfp[exact])
+            flat = ei * n + ej
+            VSt[flat] = s
+            VDt[flat] = d
 
 
 def _lagrange(x):
@@ -269,74 +333,81 @@ def _regular_centroid(VS, VD, points, areas, normals, transforms, famsign, nsym,
     """Centroid rule with reciprocity (regular_centroid_numba): each pair i ≤ j fills
     (i, j) and (j, i); ``table`` a :class:`_Table` or None (direct kernel calls)."""
     n = points.shape[0]
-    nfam = transforms.shape[0] // nsym
     iu, ju = np.triu_indices(n)
-    px, py, pz = points[:, 0], points[:, 1], points[:, 2]
     block = BLOCK // 4  # a lookup's (block, 48) gather: 6 MB
-    for b0 in range(0, iu.size, block):
-        i = iu[b0:b0 + block]
-        j = ju[b0:b0 + block]
-        off = i != j
-        io, jo = i[off], j[off]
-        Zs = [pz[i] - (transforms[f, 2] * pz[j] + transforms[f, 3]) for f in range(nfam)]
-        zst = [table.z_stencil(Z) for Z in Zs] if table is not None else None
-        nxj, nyj, nzj = normals[j, 0], normals[j, 1], normals[j, 2]
-        nxi, nyi, nzi = normals[i, 0], normals[i, 1], normals[i, 2]
-        for s in range(nsym):
-            t0 = s * nfam
-            sx, sy = transforms[t0, 0], transforms[t0, 1]
-            dx = px[i] - sx * px[j]
-            dy = py[i] - sy * py[j]
-            R = np.sqrt(dx * dx + dy * dy)
-            rst = table.r_stencil(R) if table is not None else None
-            pos = R > 0.0
-            Rsafe = np.where(pos, R, 1.0)
-            s0 = s1 = dij0 = dij1 = dji0 = dji1 = s0j = s1j = 0.0
-            for f in range(nfam):
-                sz = transforms[t0 + f, 2]
-                Z = Zs[f]
-                if table is not None:
-                    F, FR, FZ = table.lookup(rst, zst[f])
-                else:
-                    F, FR, FZ = f_regular(R, Z, h)
-                radial = np.where(pos, FR / Rsafe, 0.0)
-                c = famsign[f]
-                dn_ij = -radial * (dx * sx * nxj + dy * sy * nyj) - FZ * sz * nzj
-                s0 = s0 + F
-                s1 = s1 + c * F
-                dij0 = dij0 + dn_ij
-                dij1 = dij1 + c * dn_ij
-                if f == 3:
-                    # family D: the swapped pair has Z' = 4h − Z; f is even and 4h-periodic
-                    # but its n = 0 term is not (docs/bem.md)
-                    Zp = 4.0 * h - Z
-                    r2 = R * R + Z * Z
-                    rp2 = R * R + Zp * Zp
-                    with np.errstate(divide="ignore", invalid="ignore"):
-                        r3 = r2 * np.sqrt(r2)
-                        rp3 = rp2 * np.sqrt(rp2)
-                        Fs = F + 1.0 / np.sqrt(r2) - 1.0 / np.sqrt(rp2)
-                        FRs = FR - R / r3 + R / rp3
-                        FZs = -(FZ - Z / r3) + Zp / rp3
-                    radial_s = np.where(pos, FRs / Rsafe, 0.0)
-                    dn_ji = radial_s * (dx * nxi + dy * nyi) - FZs * nzi
-                    s0j = s0j + Fs
-                    s1j = s1j + c * Fs
-                else:
-                    dn_ji = radial * (dx * nxi + dy * nyi) + FZ * nzi
-                    s0j = s0j + F
-                    s1j = s1j + c * F
-                dji0 = dji0 + dn_ji
-                dji1 = dji1 + c * dn_ji
-            VS[2 * s, i, j] = areas[j] * s0
-            VS[2 * s + 1, i, j] = areas[j] * s1
-            VD[2 * s, i, j] = areas[j] * dij0
-            VD[2 * s + 1, i, j] = areas[j] * dij1
-            ai = areas[io]
-            VS[2 * s, jo, io] = ai * s0j[off]
-            VS[2 * s + 1, jo, io] = ai * s1j[off]
-            VD[2 * s, jo, io] = ai * dji0[off]
-            VD[2 * s + 1, jo, io] = ai * dji1[off]
+
+    def one(b0):
+        _regular_block(iu[b0:b0 + block], ju[b0:b0 + block], VS, VD, points, areas, normals, transforms,
+                       famsign, nsym, h, table)
+
+    _parallel(one, range(0, iu.size, block))
+
+
+def _regular_block(i, j, VS, VD, points, areas, normals, transforms, famsign, nsym, h, table):
+    """The pairs (i, j), i ≤ j, of :func:`_regular_centroid`, filling (i, j) and (j, i)."""
+    nfam = transforms.shape[0] // nsym
+    px, py, pz = (np.ascontiguousarray(points[:, k]) for k in range(3))
+    off = i != j
+    io, jo = i[off], j[off]
+    Zs = [pz[i] - (transforms[f, 2] * pz[j] + transforms[f, 3]) for f in range(nfam)]
+    zst = [table.z_stencil(Z) for Z in Zs] if table is not None else None
+    nxj, nyj, nzj = normals[j, 0], normals[j, 1], normals[j, 2]
+    nxi, nyi, nzi = normals[i, 0], normals[i, 1], normals[i, 2]
+    for s in range(nsym):
+        t0 = s * nfam
+        sx, sy = transforms[t0, 0], transforms[t0, 1]
+        dx = px[i] - sx * px[j]
+        dy = py[i] - sy * py[j]
+        R = np.sqrt(dx * dx + dy * dy)
+        rst = table.r_stencil(R) if table is not None else None
+        pos = R > 0.0
+        Rsafe = np.where(pos, R, 1.0)
+        s0 = s1 = dij0 = dij1 = dji0 = dji1 = s0j = s1j = 0.0
+        for f in range(nfam):
+            sz = transforms[t0 + f, 2]
+            Z = Zs[f]
+            if table is not None:
+                F, FR, FZ = table.lookup(rst, zst[f])
+            else:
+                F, FR, FZ = f_regular(R, Z, h)
+            radial = np.where(pos, FR / Rsafe, 0.0)
+            c = famsign[f]
+            dn_ij = -radial * (dx * sx * nxj + dy * sy * nyj) - FZ * sz * nzj
+            s0 = s0 + F
+            s1 = s1 + c * F
+            dij0 = dij0 + dn_ij
+            dij1 = dij1 + c * dn_ij
+            if f == 3:
+                # family D: the swapped pair has Z' = 4h − Z; f is even and 4h-periodic
+                # but its n = 0 term is not (docs/bem.md)
+                Zp = 4.0 * h - Z
+                r2 = R * R + Z * Z
+                rp2 = R * R + Zp * Zp
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    r3 = r2 * np.sqrt(r2)
+                    rp3 = rp2 * np.sqrt(rp2)
+                    Fs = F + 1.0 / np.sqrt(r2) - 1.0 / np.sqrt(rp2)
+                    FRs = FR - R / r3 + R / rp3
+                    FZs = -(FZ - Z / r3) + Zp / rp3
+                radial_s = np.where(pos, FRs / Rsafe, 0.0)
+                dn_ji = radial_s * (dx * nxi + dy * nyi) - FZs * nzi
+                s0j = s0j + Fs
+                s1j = s1j + c * Fs
+            else:
+                dn_ji = radial * (dx * nxi + dy * nyi) + FZ * nzi
+                s0j = s0j + F
+                s1j = s1j + c * F
+            dji0 = dji0 + dn_ji
+            dji1 = dji1 + c * dn_ji
+        VS[2 * s, i, j] = areas[j] * s0
+        VS[2 * s + 1, i, j] = areas[j] * s1
+        VD[2 * s, i, j] = areas[j] * dij0
+        VD[2 * s + 1, i, j] = areas[j] * dij1
+        ai = areas[io]
+        VS[2 * s, jo, io] = ai * s0j[off]
+        VS[2 * s + 1, jo, io] = ai * s1j[off]
+        VD[2 * s, jo, io] = ai * dji0[off]
+        VD[2 * s + 1, jo, io] = ai * dji1[off]
 
 
 def _regular_general(VS, VD, points, qpts, qwts, normals, transforms, famsign, nsym, h):

@@ -54,6 +54,9 @@ def register(subparsers):
                    help="when a physics check fails (mesh resolution, positive added mass, finite depth "
                         "not below deep water): 'raise' (default: error, exit 2) or 'label' (print the "
                         "limit as undefined with the reason, exit 0)")
+    p.add_argument("--backend", choices=("auto", "numpy", "numba"), default="auto",
+                   help="assembly back end: 'auto' (default: numpy for one small solve, no numba import "
+                        "or compile; numba for large meshes), 'numpy' or 'numba' (same numbers to ~1e-13)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=run)
     return p
@@ -62,8 +65,8 @@ def register(subparsers):
 def compute(args):
     """The solve result for parsed arguments: a shallowmass.bem.result.SolveArrays (numpy
     arrays; no xarray on the command line's path: start-up, benchmarks/bench_startup.py).
-    The assembly back end is "auto": numpy (no numba import, no compile) for one small
-    solve (shallowmass.bem.solver.choose_backend)."""
+    The assembly back end is ``--backend`` (default "auto": numpy, without numba's import
+    and compile, for one small solve; shallowmass.bem.solver.choose_backend)."""
     from ..bem import solve, solve_ellipsoid
 
     hd = _depth(args.h_over_d)
@@ -76,14 +79,14 @@ def compute(args):
 
         mesh = read_mesh(args.mesh)
         return solve(mesh, h_over_d=hd, limits=limits, rho=rho, heave_c1_zero=args.heave_c1_zero,
-                     output="arrays", on_violation=args.on_violation, backend="auto")
+                     output="arrays", on_violation=args.on_violation, backend=getattr(args, "backend", "auto"))
     a, b, c = args.ellipsoid
     if args.high and args.panels is not None:
         raise InputError("--high and --resolution exclude each other")
     res = "high" if args.high else ("default" if args.panels is None else args.panels)
     return solve_ellipsoid(a, b, c, h_over_d=hd, limits=limits, rho=rho, resolution=res,
                            heave_c1_zero=args.heave_c1_zero, output="arrays",
-                           on_violation=args.on_violation, backend="auto")
+                           on_violation=args.on_violation, backend=getattr(args, "backend", "auto"))
 
 
 def format_table(ds):
