@@ -251,6 +251,18 @@ def test_cli_solve_of_the_readme_case_imports_no_numba_and_matches_numba():
             _assert_close(var, got, getattr(ref, var)[li], (ref.mu[li], ref.mu_deep[li]))
 
 
+def test_cli_squat_uses_the_numpy_back_end():
+    out = _run("""
+        import contextlib, io, json, sys
+        from shallowmass.cli import main
+        with contextlib.redirect_stdout(io.StringIO()):
+            rc = main(["squat", "--ellipsoid", "7.5", "1.25", "1", "--panels", "8", "--h-over-d", "1.5",
+                       "--Fh", "0.5"])
+        print(json.dumps([rc, "numba" in sys.modules]))
+    """)
+    assert out == [0, False]
+
+
 # --- the ellipse arc (mesh resolution split) without scipy.special ------------------
 
 def test_quarter_ellipse_arc_matches_scipy_ellipe():

@@ -353,17 +353,21 @@ class _Table:
         self.rows = np.ascontiguousarray(win).reshape(-1, 48)
 
     def z_stencil(self, Z):
-        return _stencil((Z + 2.0 * self.h) / self.step, self.nz)
+        """First node and weights (P, 4) of the Z stencils at Z [m]."""
+        i0, w = _stencil((Z + 2.0 * self.h) / self.step, self.nz)
+        return i0, np.stack(w, axis=1)
 
     def r_stencil(self, R):
-        return _stencil(R / self.step + 1.0, self.nr)
+        """First node and weights (P, 4) of the R stencils at R [m]."""
+        i0, w = _stencil(R / self.step + 1.0, self.nr)
+        return i0, np.stack(w, axis=1)
 
     def lookup(self, ra, za):
         """(F, F_R, F_Z) at the R stencils ``ra`` and Z stencils ``za`` (4×4 cubic Lagrange)."""
         ia, wa = ra
         ib, wb = za
-        g = self.rows.take(np.minimum(ia, self.nr - 4) * self.stride + ib, axis=0).reshape(-1, 3, 16)
-        w = np.einsum("pk,pl->pkl", np.stack(wa, axis=1), np.stack(wb, axis=1)).reshape(-1, 16)
+        g = self.rows.take(ia * self.stride + ib, axis=0, mode="clip").reshape(-1, 3, 16)  # valid rows
+        w = np.einsum("pk,pl->pkl", wa, wb).reshape(-1, 16)
         out = np.einsum("pcq,pq->cp", g, w)
         return out[0], out[1], out[2]
 
