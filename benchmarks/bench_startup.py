@@ -1,8 +1,8 @@
 """Start-up of the command line: this tree against a baseline commit, in the same run.
 
     python3 benchmarks/bench_startup.py [--baseline REV] [--repeat 5] [--only solve|turning]
-    python3 benchmarks/bench_startup.py --turning [--turning-baseline REV] [--repeat 9]
                                         [--no-cold] [--breakdown]
+    python3 benchmarks/bench_startup.py --turning [--turning-baseline REV] [--repeat 9]
 
 The baseline is checked out with ``git worktree add`` into a temporary directory (removed
 afterwards). Each command runs as a fresh process, as the console script would
