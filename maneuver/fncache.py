@@ -31,7 +31,6 @@ rebuilt. ``SHALLOWMASS_NO_FNCACHE=1`` switches the cache off.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import importlib.util
 import json
 import os
@@ -49,8 +48,18 @@ class FunctionCacheWarning(UserWarning):
     """A cache entry was unusable (damaged or foreign) and the Function is rebuilt."""
 
 
+try:  # CPython's built-in SHA-256: the same digest without loading OpenSSL (hashlib's
+    # first import costs ~9 ms of the command line's start-up on 2 cores)
+    from _sha2 import sha256 as _sha256  # CPython >= 3.12
+except ImportError:  # pragma: no cover - depends on the interpreter
+    try:
+        from _sha256 import sha256 as _sha256  # CPython 3.11
+    except ImportError:
+        from hashlib import sha256 as _sha256
+
+
 def _sha(data: bytes) -> str:
-    return hashlib.sha256(data).hexdigest()
+    return _sha256(data).hexdigest()
 
 
 def _module_files(name: str) -> list[pathlib.Path]:

@@ -157,3 +157,10 @@ def test_damaged_model_entry_is_detected_and_rebuilt(cache):
         again = MMGModel("kvlcc2")
     assert again.coefficient_names == ref.coefficient_names
     np.testing.assert_array_equal(_rhs_values(again), _rhs_values(ref))
+
+
+def test_key_digest_is_sha256():
+    import hashlib
+
+    data = b"k_of_d_over_h" * 1000
+    assert fncache._sha(data) == hashlib.sha256(data).hexdigest()
