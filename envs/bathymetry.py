@@ -435,39 +435,54 @@ def random_channel_vectors(rng, m, *, ship_length, beam, draft, min_h_over_d=1.3
     n_len = check_range("length_in_ship_lengths", length_in_ship_lengths, 2.0, None)
     m = int(check_range("m", m, 0, None))
     u = rng.random((m, 20))
-    length = n_len * L
-    # the columns of u are random_channel's 20 draws in its order; each group of rows
-    # (bends, stretches, shoals) is taken at once by fancy indexing
-    width = (5.0 + 2.0 * u[:, 0]) * B
-    A = (-0.6 + 1.2 * u[:, [1, 4]]) * L
-    lam = (12.0 + 6.0 * u[:, [2, 5]]) * L
-    ph = 2.0 * math.pi * u[:, [3, 6]]
+    # one ship (a reset of the single environment): Python floats through the same
+    # lines, far cheaper than numpy on arrays of one; a batch: columns of m values
+    if m == 1:
+        return np.array([_layout_columns(u[0].tolist(), n_len * L, B, d, hmin, hmax, L)], float)
+    out = np.empty((vector_size((2, 2, 3)), m))
+    for i, c in enumerate(_layout_columns(u.T, n_len * L, B, d, hmin, hmax, L)):
+        out[i] = c
+    return out.T
+
+
+def _nonneg(x):
+    """max(x, 0) elementwise, for a float or an array (numpy on one float costs µs)."""
+    return np.maximum(x, 0.0) if isinstance(x, np.ndarray) else (x if x > 0.0 else 0.0)
+
+
+def _layout_columns(u, length, B, d, hmin, hmax, L):
+    """The 29 layout numbers of random_channel's formulas from its 20 draws ``u[k]``.
+
+    Elementwise: ``u`` is a list of 20 floats (one channel) or a (20, m) array (m
+    channels); numpy's functions on floats and on arrays give the same numbers.
+    """
+    width = (5.0 + 2.0 * u[0]) * B
+    bends = [((-0.6 + 1.2 * u[1 + 3 * j]) * L, (12.0 + 6.0 * u[2 + 3 * j]) * L, 2.0 * math.pi * u[3 + 3 * j])
+             for j in range(2)]
     mid = 0.5 * (hmin + hmax)
-    depth = (mid + (hmax - mid) * u[:, 7]) * d
-    xs = (0.25 + 0.4 * np.arange(2.0) + 0.15 * u[:, [8, 11]]) * length
-    floor = (hmin + (mid - hmin) * u[:, [9, 12]]) * d
-    ls = (1.0 + u[:, [10, 13]]) * L
-    rise_s = np.maximum(depth[:, None] - floor, 0.0)
+    depth = (mid + (hmax - mid) * u[7]) * d
+    stretches = []
+    for i in range(2):
+        xs = (0.25 + 0.4 * i + 0.15 * u[8 + 3 * i]) * length
+        floor = (hmin + (mid - hmin) * u[9 + 3 * i]) * d
+        stretches.append((xs, (1.0 + u[10 + 3 * i]) * L, _nonneg(depth - floor)))
     bank = 0.9 * d
-    xk = (0.15 + 0.7 * u[:, [14, 16, 18]]) * length
-    side = np.where(u[:, [15, 17, 19]] < 0.5, 1.0, -1.0)
-    kk = 2.0 * math.pi / lam
-    arg = kk[:, None, :] * xk[:, :, None] + ph[:, None, :]  # (m, shoal, bend)
-    yc = np.sum(A[:, None, :] * np.sin(arg), axis=2)
-    theta = np.arctan(np.sum(A[:, None, :] * kk[:, None, :] * np.cos(arg), axis=2))
-    hc = depth[:, None] - np.sum(rise_s[:, None, :] * np.exp(-(((xk[:, :, None] - xs[:, None, :])
-                                                               / ls[:, None, :]) ** 2)), axis=2)
-    off = side * 0.5 * width[:, None]
-    rise_k = np.maximum(bank + 0.5 * (hc - bank) - 0.8 * d, 0.0)
-    out = np.empty((m, vector_size((2, 2, 3))))
-    out[:, 0], out[:, 1], out[:, 2], out[:, 3], out[:, 4] = length, width, 0.1 * width, depth, bank
-    out[:, 5:11:3], out[:, 6:11:3], out[:, 7:11:3] = A, lam, ph  # bends (A, λ, φ)
-    out[:, 11:17:3], out[:, 12:17:3], out[:, 13:17:3] = xs, ls, rise_s  # stretches (x, ℓ, rise)
-    out[:, 17::4] = xk - off * np.sin(theta)  # shoals (x, y, radius, rise)
-    out[:, 18::4] = yc + off * np.cos(theta)
-    out[:, 19::4] = (0.25 * width)[:, None]
-    out[:, 20::4] = rise_k
-    return out
+    shoals = []
+    for k in range(3):
+        xk = (0.15 + 0.7 * u[14 + 2 * k]) * length
+        side = 1.0 - 2.0 * (u[15 + 2 * k] >= 0.5)  # +1 below one half, −1 above
+        yc = slope = 0.0
+        for a, lam, ph in bends:
+            kk = 2.0 * math.pi / lam
+            yc = yc + a * np.sin(kk * xk + ph)
+            slope = slope + a * kk * np.cos(kk * xk + ph)
+        theta = np.arctan(slope)
+        hc = depth - (0.0 + sum(rise * np.exp(-(((xk - xs) / ls) ** 2)) for xs, ls, rise in stretches))
+        off = side * 0.5 * width
+        rise_k = _nonneg(bank + 0.5 * (hc - bank) - 0.8 * d)
+        shoals.append((xk - off * np.sin(theta), yc + off * np.cos(theta), 0.25 * width, rise_k))
+    return [length, width, 0.1 * width, depth, bank] + [v for group in (bends, stretches, shoals)
+                                                        for row in group for v in row]
 
 
 def centreline_scalar(bends, x):

@@ -247,15 +247,20 @@ def draw_episodes(rng, m, core, task):
                                min_h_over_d=task.min_h_over_d, max_h_over_d=task.max_h_over_d,
                                length_in_ship_lengths=task.length_in_ship_lengths)
     u = rng.random((m, 2))
-    A, lam, ph = P[:, 5:11:3], P[:, 6:11:3], P[:, 7:11:3]  # the bends (STRUCTURE[0] = 2)
-    k = 2.0 * math.pi / lam
-    yc = np.sum(A * np.sin(k * core.L + ph), axis=1)
-    th = np.arctan(np.sum(A * k * np.cos(k * core.L + ph), axis=1))
-    off = (-0.2 + 0.4 * u[:, 0]) * 0.5 * P[:, 1]
+    # components: floats for one episode (cheap), columns for a batch (same numbers)
+    p, w = (P[0].tolist(), u[0].tolist()) if m == 1 else (P.T, u.T)
+    L = core.L
+    yc = slope = 0.0
+    for j in range(STRUCTURE[0]):  # the bends (amplitude, wavelength, phase) at P[5 + 3 j]
+        a, k, ph = p[5 + 3 * j], 2.0 * math.pi / p[6 + 3 * j], p[7 + 3 * j]
+        yc = yc + a * np.sin(k * L + ph)
+        slope = slope + a * k * np.cos(k * L + ph)
+    th = np.arctan(slope)
+    off = (-0.2 + 0.4 * w[0]) * 0.5 * p[1]
     x = np.repeat(core.x_init[None, :], m, axis=0)
-    x[:, X0] = core.L - off * np.sin(th)
+    x[:, X0] = L - off * np.sin(th)
     x[:, Y0] = yc + off * np.cos(th)
-    x[:, PSI] = th + np.radians(-5.0 + 10.0 * u[:, 1])
+    x[:, PSI] = th + np.radians(-5.0 + 10.0 * w[1])
     return P, x
 
 
