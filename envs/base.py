@@ -14,7 +14,9 @@ A task's environment pair subclasses these two and calls the task's functions
 """
 from __future__ import annotations
 
+import dataclasses
 import math
+import operator
 
 import gymnasium as gym
 import numpy as np
@@ -64,15 +66,21 @@ class _Stepping(RebindOnUnpickle):
     Subclasses bind ``self._x`` (state, (..., 8)), ``self._u`` (commands, (..., 2)) and
     ``self._xn`` (next state) to ``self._eval``'s buffers and set ``self.core``
     (:class:`envs.ship_model.ShipCore`), ``self.propeller_control`` and ``self.task``
-    (the task's parameters, a frozen dataclass of :mod:`envs.tasks`), whose fields read
-    as attributes of the environment (``env.action_cost`` is ``env.task.action_cost``).
+    (the task's parameters, an instance of ``_TASK``).
     """
 
-    def __getattr__(self, name):  # only for names not found the ordinary way
-        task = self.__dict__.get("task")
-        if task is not None and name in task.__dataclass_fields__:
-            return getattr(task, name)
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+    #: The task's parameter dataclass (:mod:`envs.tasks`); its fields read as
+    #: properties of the environment (``env.action_cost`` is ``env.task.action_cost``).
+    _TASK = None
+
+    def __init_subclass__(cls, **kwargs):
+        # properties, not __getattr__: a type with __getattr__ loses CPython's fast
+        # attribute access on every self.x of the step (measured: ~2x the step overhead)
+        super().__init_subclass__(**kwargs)
+        task = cls.__dict__.get("_TASK")
+        for f in dataclasses.fields(task) if task is not None else ():
+            setattr(cls, f.name, property(operator.attrgetter("task." + f.name),
+                                          doc=f"The task's ``{f.name}`` (``self.task.{f.name}``, read-only)."))
 
     def _advance(self, a):
         """Command the action components ``a`` [-], step the model over dt.
@@ -164,7 +172,8 @@ class ShipEnv(_Stepping, gym.Env):
         super().reset(seed=seed)
         self._task_reset(options)
         self.time = 0.0
-        self._a_prev = [0.0] * self.action_space.shape[0]
+        self._action_shape = self.action_space.shape
+        self._a_prev = [0.0] * self._action_shape[0]
         self._u[:] = (0.0, self.core.n0)
         self._started, self._ended = True, False
         self._track = [(float(self._x[X0]), float(self._x[Y0]))] if self.render_mode else []
@@ -205,11 +214,12 @@ class ShipEnv(_Stepping, gym.Env):
             # e.g. after grounding the depth under the ship may be below the k table's
             # range: stepping on would feed the model a depth it has no value for
             raise StepBeforeReset("the episode has terminated (info['event'] says why); call reset()")
-        a = read_actions(action, self.action_space.shape, as_list=True)
+        a = read_actions(action, self._action_shape, as_list=True)
         x_before = self._x.tolist()
         self._advance(a)
         x = self._x.tolist()
-        self._refuse_non_finite(math.isfinite(sum(x)))
+        if not math.isfinite(sum(x)):
+            self._refuse_non_finite(False)
         self.time += self.core.dt
         obs, reward, terminated, info = self._task_step(x_before, x, a)
         self._ended = terminated
@@ -221,20 +231,21 @@ class ShipEnv(_Stepping, gym.Env):
         return obs, reward, terminated, False, info
 
     def _observe(self, components):
-        """The float32 observation of one ship's components, clipped to the space's bounds."""
+        """The float32 observation of one ship's components (floats), clipped to the space's
+        bounds (as :func:`envs.tasks.observation_array`, on floats: one numpy call)."""
         bounds = self.__dict__.get("_obs_bounds")
         if bounds is None:
             space = self.observation_space
-            bounds = self._obs_bounds = (space.low.tolist(), space.high.tolist())
-        return observation_array(components, *bounds)
+            bounds = self._obs_bounds = tuple(zip(space.low.tolist(), space.high.tolist()))
+        return np.array([lo if v < lo else hi if v > hi else v for v, (lo, hi) in zip(components, bounds)],
+                        np.float32)
 
     def _model_info(self, info):
         """``info`` of one ship: the task's entries (Python scalars), the model names, the time."""
-        out = dict(info)
-        out["model"] = self.core.description["model"]
-        out["hull_correction"] = self.core.description["hull_correction"]
-        out["time"] = self.time
-        return out
+        description = self.core.description
+        info["model"], info["hull_correction"] = description["model"], description["hull_correction"]
+        info["time"] = self.time
+        return info
 
     _FRAME_PX = (480, 480)  # frame size [px] (width, height)
 

@@ -142,6 +142,7 @@ class ChannelTransitEnv(ShipEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+    _TASK = channel_task.ChannelTask
 
     def __init__(self, render_mode=None, *, ship="kvlcc2", propeller_control=False, ukc_min=0.15,
                  min_h_over_d=1.3, max_h_over_d=3.0, length_in_ship_lengths=16.0, dt_nd=0.25,

@@ -132,6 +132,7 @@ class HeadingControlEnv(ShipEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+    _TASK = heading_task.HeadingTask
 
     def __init__(self, render_mode=None, *, ship="kvlcc2", h_over_d_range=(1.2, 5.0), deep_fraction=0.2,
                  target_change_range=(math.radians(10.0), math.pi), propeller_control=False,
@@ -140,8 +141,8 @@ class HeadingControlEnv(ShipEnv):
         self.render_mode = check_render_mode(render_mode, self.metadata)
         self.core = get_core(ship, dt_nd, None, model, hull_correction)
         self.task = heading_task.HeadingTask(h_over_d_range=h_over_d_range, deep_fraction=deep_fraction,
-                                     target_change_range=target_change_range,
-                                     action_cost=action_cost).checked_against(self.core.h_valid)
+                                             target_change_range=target_change_range,
+                                             action_cost=action_cost).checked_against(self.core.h_valid)
         self.propeller_control = bool(propeller_control)
         self.ship_name = ship
         self.action_space = action_space(self.propeller_control)
@@ -150,16 +151,11 @@ class HeadingControlEnv(ShipEnv):
         self._bind()
         self._a_prev = [0.0] * self.action_space.shape[0]
         self._track = []
-        self.d_over_h = 0.0
+        self.d_over_h = 0.0  # this episode's draft / water depth [-] (0: deep), p = [d/h]
+        self.h_over_d = math.inf  # ... as water depth / draft [-]
         self.factors = (1.0, 1.0, 1.0)
         self.target = 0.0
         self.time = 0.0
-
-
-    @property
-    def h_over_d(self):
-        """This episode's water depth / draft h/d [-] (inf: deep water)."""
-        return h_over_d_of(self.d_over_h)
 
     # -- the task's hooks of ShipEnv.reset / ShipEnv.step ---------------------------
     def _task_reset(self, options):
@@ -172,29 +168,34 @@ class HeadingControlEnv(ShipEnv):
         if "target_heading" in opts:
             target = wrap(check_range("options['target_heading']", opts["target_heading"]))
         self.d_over_h, self.target = d_over_h, target
+        self.h_over_d = h_over_d_of(d_over_h)
         self.core.set_depth(self._p, d_over_h)
         self.factors = tuple(float(k) for k in self.core.factors_at(d_over_h)[0])
         self._x[:] = self.core.x_init
         self._x[PSI] = psi0
 
     def _task_step(self, x_before, x, a):
-        reward = float(heading_task.reward(x, self.target, a, self._a_prev, self.task))
-        return self._obs(x), reward, bool(heading_task.terminated(x)), self._info(x)
+        t = heading_task
+        e = t.heading_error(x, self.target)
+        reward = float(t.reward(e, a, self._a_prev, self.task))
+        obs = self._observe(t.observation(self.core, x, e, self.d_over_h))
+        return obs, reward, bool(t.terminated(x)), self._info(x, e)
 
-    def _obs_raw(self, x=None):
+    def _obs_raw(self):
         """The observation before the guard clip (float64)."""
-        return observation_array(self._components(x), heading_task.OBS_LOW, heading_task.OBS_HIGH, clip=False)
+        return observation_array(self._components(), heading_task.OBS_LOW, heading_task.OBS_HIGH, clip=False)
 
-    def _obs(self, x=None):
-        return self._observe(self._components(x))
+    def _obs(self):
+        return self._observe(self._components())
 
-    def _components(self, x):
-        x = self._x.tolist() if x is None else x
-        return heading_task.observation(self.core, x, self.target, self.d_over_h)
+    def _components(self):
+        x = self._x.tolist()
+        return heading_task.observation(self.core, x, heading_task.heading_error(x, self.target), self.d_over_h)
 
-    def _info(self, x=None):
-        x = self._x.tolist() if x is None else x
-        return self._model_info(heading_task.info(x, self.target, self.d_over_h, self.factors))
+    def _info(self, x=None, e=None):
+        if e is None:
+            e = heading_task.heading_error(self._x.tolist(), self.target)
+        return self._model_info(heading_task.info(e, self.target, self.h_over_d, self.factors))
 
     # -- rendering ----------------------------------------------------------
     def _draw(self, renderer):

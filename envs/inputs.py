@@ -73,8 +73,9 @@ def read_actions(action, shape, name="action", *, as_list=False):
         a = a.reshape(shape)
     if as_list:
         values = a.tolist()
-        if not all(-ACTION_LIMIT <= v <= ACTION_LIMIT for v in values):  # NaN fails too
-            raise InputError(f"{name} = {values} is outside the valid range [-1, 1] (or NaN)")
+        for v in values:
+            if not -ACTION_LIMIT <= v <= ACTION_LIMIT:  # NaN fails too
+                raise InputError(f"{name} = {values} is outside the valid range [-1, 1] (or NaN)")
         return values
     a = a.astype(np.float64)
     if not np.abs(a).max() <= ACTION_LIMIT:  # NaN fails too

@@ -70,6 +70,8 @@ class HeadingControlVectorEnv(BatchedShipEnv):
         Any argument outside its range, a render_mode, or reset options.
     """
 
+    _TASK = heading_task.HeadingTask
+
     def __init__(self, num_envs=8, *, ship="kvlcc2", h_over_d_range=(1.2, 5.0), deep_fraction=0.2,
                  target_change_range=(math.radians(10.0), math.pi), propeller_control=False, dt_nd=0.25,
                  action_cost=0.05, max_episode_steps=120, backend="auto", render_mode=None,
@@ -82,15 +84,11 @@ class HeadingControlVectorEnv(BatchedShipEnv):
                                              action_cost=action_cost).checked_against(core.h_valid)
         n = self.num_envs
         self.target = np.zeros(n)
-        self.d_over_h = np.zeros(n)
+        self.d_over_h = np.zeros(n)  # the episodes' draft / water depth [-] (0: deep), p = [d/h]
+        self.h_over_d = np.full(n, math.inf)  # ... as water depth / draft [-]
         self.factors = np.ones((n, 3))
         self._bind()
 
-
-    @property
-    def h_over_d(self):
-        """The episodes' water depth / draft h/d [-] per sub-environment (inf: deep)."""
-        return h_over_d_of(self.d_over_h)
 
     _BOUND = ("_x", "_u", "_p", "_xn")  # remade by _bind
 
@@ -106,18 +104,23 @@ class HeadingControlVectorEnv(BatchedShipEnv):
         self._x[mask, PSI] = psi0
         self.core.set_depth(self._p, d_over_h, rows=mask)
         self.d_over_h[mask] = d_over_h
+        self.h_over_d[mask] = h_over_d_of(d_over_h)
         self.target[mask] = target
         self.factors[mask] = self.core.factors_at(d_over_h)
         self._reset_common(mask)
 
     def _task_step(self, x_before, x, a):
-        return heading_task.reward(x, self.target, a, self._a_prev.T, self.task), heading_task.terminated(x)
+        e = heading_task.heading_error(x, self.target)
+        return heading_task.reward(e, a, self._a_prev.T, self.task), heading_task.terminated(x)
 
     def _obs(self):
-        return self._observe(heading_task.observation(self.core, self._x.T, self.target, self.d_over_h))
+        x = self._x.T
+        return self._observe(heading_task.observation(self.core, x, heading_task.heading_error(x, self.target),
+                                                      self.d_over_h))
 
     def _info(self):
-        return self._infos(heading_task.info(self._x.T, self.target, self.d_over_h, self.factors.T))
+        e = heading_task.heading_error(self._x.T, self.target)
+        return self._infos(heading_task.info(e, self.target, self.h_over_d, self.factors.T))
 
 
 class ChannelTransitVectorEnv(BatchedShipEnv):
@@ -146,6 +149,8 @@ class ChannelTransitVectorEnv(BatchedShipEnv):
     InputError
         Any argument outside its range, a render_mode, or reset options.
     """
+
+    _TASK = channel_task.ChannelTask
 
     def __init__(self, num_envs=8, *, ship="kvlcc2", propeller_control=False, ukc_min=0.15, min_h_over_d=1.3,
                  max_h_over_d=3.0, length_in_ship_lengths=16.0, dt_nd=0.25, action_cost=0.05,

@@ -18,7 +18,6 @@ from maneuver.state import DELTA, NPROP, PSI, R, U, V
 from shallowmass.errors import check_range
 
 from ..inputs import check_range_pair
-from ..ship_model import h_over_d_of
 from . import action_change_cost, wrap
 
 __all__ = ["HeadingTask", "OBS_LOW", "OBS_HIGH", "draw_episodes", "heading_error", "observation",
@@ -141,7 +140,7 @@ def heading_error(x, target):
     return wrap(target - x[PSI])
 
 
-def observation(core, x, target, d_over_h):
+def observation(core, x, e, d_over_h):
     """The raw observation components (before the guard clip to OBS_LOW/OBS_HIGH).
 
     Parameters
@@ -150,8 +149,8 @@ def observation(core, x, target, d_over_h):
         Scales U0 [m/s], L [m], δ_max [rad], n0 [1/s].
     x : sequence of 8 floats, or numpy.ndarray (8, n)
         Model state components [SI, rad] (:mod:`envs.tasks`).
-    target : float or numpy.ndarray (n,)
-        Target headings [rad].
+    e : float or numpy.ndarray (n,)
+        Heading errors (:func:`heading_error`) [rad].
     d_over_h : float or numpy.ndarray (n,)
         Draft / water depth [-] (0 = deep).
 
@@ -160,19 +159,17 @@ def observation(core, x, target, d_over_h):
     tuple of 7 floats or (n,) arrays
         e/π, r L/U0, u/U0, v/U0, δ/δ_max, d/h, n/n0 [-].
     """
-    return (heading_error(x, target) / math.pi, x[R] * (core.L / core.U0), x[U] / core.U0, x[V] / core.U0,
+    return (e / math.pi, x[R] * (core.L / core.U0), x[U] / core.U0, x[V] / core.U0,
             x[DELTA] / core.delta_max, d_over_h, x[NPROP] / core.n0)
 
 
-def reward(x, target, a, a_prev, task):
+def reward(e, a, a_prev, task):
     """−|e|/π − c |a − a_prev|² per step [-].
 
     Parameters
     ----------
-    x : sequence of 8 floats, or numpy.ndarray (8, n)
-        State components after the step [SI, rad].
-    target : float or numpy.ndarray (n,)
-        Target headings [rad].
+    e : float or numpy.ndarray (n,)
+        Heading errors after the step (:func:`heading_error`) [rad].
     a, a_prev : action components (sequence of k floats, or (k, n) arrays)
         This step's and the previous step's actions [-].
     task : HeadingTask
@@ -183,7 +180,7 @@ def reward(x, target, a, a_prev, task):
     float or numpy.ndarray (n,)
         In [−1 − 4c k, 0]; 0 only on target with a steady action.
     """
-    return -abs(heading_error(x, target)) / math.pi - task.action_cost * action_change_cost(a, a_prev)
+    return -abs(e) / math.pi - task.action_cost * action_change_cost(a, a_prev)
 
 
 def terminated(x):
@@ -203,15 +200,17 @@ def terminated(x):
     return False if isinstance(psi, float) else np.zeros(np.shape(psi), bool)
 
 
-def info(x, target, d_over_h, factors):
+def info(e, target, h_over_d, factors):
     """The task's ``info`` entries.
 
     Parameters
     ----------
-    x : sequence of 8 floats, or numpy.ndarray (8, n)
-        State components [SI, rad].
-    target, d_over_h : float or numpy.ndarray (n,)
-        Target headings [rad]; draft / water depth [-].
+    e : float or numpy.ndarray (n,)
+        Heading errors (:func:`heading_error`) [rad].
+    target : float or numpy.ndarray (n,)
+        Target headings [rad].
+    h_over_d : float or numpy.ndarray (n,)
+        Water depth / draft [-] (inf: deep water).
     factors : sequence of 3 floats, or numpy.ndarray (3, n)
         k11, k22, k66 [-] used by the model at that depth (components).
 
@@ -220,5 +219,5 @@ def info(x, target, d_over_h, factors):
     dict
         h_over_d (inf in deep water), k11, k22, k66 [-], target_heading, heading_error [rad].
     """
-    return {"h_over_d": h_over_d_of(d_over_h), "k11": factors[0], "k22": factors[1], "k66": factors[2],
-            "target_heading": target, "heading_error": heading_error(x, target)}
+    return {"h_over_d": h_over_d, "k11": factors[0], "k22": factors[1], "k66": factors[2],
+            "target_heading": target, "heading_error": e}
