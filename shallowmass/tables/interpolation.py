@@ -351,34 +351,40 @@ class DepthColumn:
         """
         return hermite(xq, self.x, self.y, self.m, extrapolate=True)
 
-    def scalar(self, xq, a, b):
-        """Column (a, b) at one abscissa in plain Python (the arithmetic of :meth:`values`).
+    def scalar(self, xq):
+        """All columns at one abscissa in plain Python (the arithmetic of :meth:`values`).
+
+        The interval is located once; the columns are then evaluated on demand.
 
         Parameters
         ----------
         xq : float
             Abscissa [-].
-        a, b : int
-            L/B and B/d node indices.
 
         Returns
         -------
-        float
-            The quantity [-].
+        callable
+            ``at(a, b)`` -> the quantity [-] of column (L/B node a, B/d node b).
         """
         x, y, m = self._x, self._y, self._m
         n = len(x)
         if xq > x[-1] or xq < x[0]:  # linear continuation with the end slope
             j, jn = (n - 1, n - 2) if xq > x[-1] else (0, 1)
-            slope = (y[j][a][b] - y[jn][a][b]) / (x[j] - x[jn]) if m is None else m[j][a][b]
-            return y[j][a][b] + slope * (xq - x[j])
+            yj, yn, d = y[j], y[jn], xq - x[j]
+            if m is None:
+                return lambda a, b: yj[a][b] + (yj[a][b] - yn[a][b]) / (x[j] - x[jn]) * d
+            mj = m[j]
+            return lambda a, b: yj[a][b] + mj[a][b] * d
         i = min(max(bisect.bisect_right(x, xq) - 1, 0), n - 2)
         dx = x[i + 1] - x[i]
         t = (xq - x[i]) / dx
-        y0, y1 = y[i][a][b], y[i + 1][a][b]
+        y0, y1 = y[i], y[i + 1]
         if m is None:
-            return y1 if t == 1.0 else linear_segment(t, y0, y1)
-        return hermite_segment(t, dx, y0, m[i][a][b], y1, m[i + 1][a][b])
+            if t == 1.0:
+                return lambda a, b: y1[a][b]
+            return lambda a, b: linear_segment(t, y0[a][b], y1[a][b])
+        m0, m1 = m[i], m[i + 1]
+        return lambda a, b: hermite_segment(t, dx, y0[a][b], m0[a][b], y1[a][b], m1[a][b])
 
     def combined(self, weights):
         """Values and slopes of a weighted sum of columns: the column of a fixed (L/B, B/d).

@@ -79,6 +79,7 @@ class KTable:
         self.B_over_d = np.asarray(dataset["B_over_d"].values, dtype=float)
         self.h_over_d = np.asarray(dataset["h_over_d"].values, dtype=float)
         self.pairs = tuple(str(p) for p in dataset["pair"].values)
+        self._node_lists = (self.L_over_B.tolist(), self.B_over_d.tolist())  # the one-point path
 
     # ---- description
     @property
@@ -265,7 +266,7 @@ class KTable:
         col = self._column(limit, mode)
         if all(isinstance(v, (int, float, np.floating, np.integer)) for v in (L_over_B, B_over_d, h_over_d)):
             return lookup.k_value(self, col, limit, mode, float(L_over_B), float(B_over_d), float(h_over_d),
-                                  extrapolate)
+                                  extrapolate, self._node_lists)
         return lookup.k_values(self, col, limit, mode, L_over_B, B_over_d, h_over_d, extrapolate)
 
     def mu_deep(self, limit, mode, L_over_B, B_over_d, *, extrapolate=False):

@@ -101,7 +101,7 @@ def k_values(table, col, limit, mode, L_over_B, B_over_d, h_over_d, extrapolate)
     return float(out.reshape(shape)) if len(shape) == 0 else out.reshape(shape)
 
 
-def k_value(table, col, limit, mode, lb, bd, hd, extrapolate):
+def k_value(table, col, limit, mode, lb, bd, hd, extrapolate, node_lists=None):
     """:func:`k_values` for one point in plain Python (~10 µs instead of ~400 µs).
 
     The same checks and arithmetic as the array path.
@@ -114,6 +114,9 @@ def k_value(table, col, limit, mode, lb, bd, hd, extrapolate):
     lb, bd, hd : float
         L/B, B/d, h/d [-].
     extrapolate : bool
+    node_lists : (list, list), optional
+        The table's L/B and B/d nodes [-] as Python lists (made once by the caller: a
+        conversion per call is ~10 % of the lookup).
 
     Returns
     -------
@@ -131,11 +134,11 @@ def k_value(table, col, limit, mode, lb, bd, hd, extrapolate):
     if hd <= 0 or (not extrapolate and hd < col.h_min):
         raise InputError(f"h_over_d = {hd:g} is outside the table range [{col.h_min:g}, inf] for "
                          f"k{normalize_pair(mode)} at limit {limit!r}; pass extrapolate=True for a linear extrapolation")
-    LBs, Bds = table.L_over_B.tolist(), table.B_over_d.tolist()
+    LBs, Bds = (table.L_over_B.tolist(), table.B_over_d.tolist()) if node_lists is None else node_lists
     ia, ta = scalar_weight(lb, LBs, "L_over_B", extrapolate)
     ib, tb = scalar_weight(bd, Bds, "B_over_d", extrapolate)
     xq = depth_abscissa(hd, col.scheme)
-    out = bilinear_scalar(lambda a, b: col.scalar(xq, a, b), ia, ta, ib, tb, len(LBs), len(Bds))
+    out = bilinear_scalar(col.scalar(xq), ia, ta, ib, tb, len(LBs), len(Bds))
     if not math.isfinite(out):
         _refuse_undefined(table, col, limit, mode, lb, bd, hd, ia, ta, ib, tb)
     if out <= 0.0:
