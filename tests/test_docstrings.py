@@ -93,6 +93,7 @@ DOCUMENTED_MODULES = (
     "shallowmass.tables.squat",
     "shallowmass.tables.estimate",
     "shallowmass.tables.sweep",
+    "shallowmass.tables.executors",
     "shallowmass.tables.hull",
     "shallowmass.paper.registry",
     "shallowmass.paper.green_figures",

@@ -13,7 +13,8 @@ import pytest
 from shallowmass import fileio
 from shallowmass.cli import main
 from shallowmass.errors import InputError
-from shallowmass.tables.sweep import CacheWarning, SweepSpec, _shared_cache, run_sweep
+from shallowmass.tables.executors import shared_cache
+from shallowmass.tables.sweep import CacheWarning, SweepSpec, run_sweep
 from shallowmass.tables import KTable, load_table
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -164,7 +165,7 @@ def test_unshared_cache_is_reported_and_written_by_the_client(tmp_path):
             return {"tcp://10.0.0.2:4000": ("other-host", False), "tcp://10.0.0.3:4000": ("h3", True)}
 
     with pytest.warns(CacheWarning, match=r"not visible from 1 of 2 Dask workers .*other-host"):
-        assert _shared_cache(Client(), tmp_path) is None
+        assert shared_cache(Client(), tmp_path) is None
     assert list(tmp_path.iterdir()) == []  # the probe file is removed
 
 

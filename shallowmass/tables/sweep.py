@@ -6,9 +6,9 @@ reference mu_deep is one extra cell (h/d = inf) per (L/B, B/d). k itself comes f
 each cell's own deep reference on the same mesh (the solver's k = mu(h)/mu(inf)),
 so discretisation errors common to both largely cancel.
 
-Execution: local processes (concurrent.futures) by default, a Dask distributed
-cluster with ``scheduler=ADDRESS`` (optional extra ``dask``, imported lazily), or
-in-process with ``workers=1``. A cache directory makes sweeps resumable: one JSON
+Execution (:mod:`shallowmass.tables.executors`): local processes by default, a Dask
+distributed cluster with ``scheduler=ADDRESS`` (optional extra ``dask``, imported
+lazily), or in-process with ``workers=1``. A cache directory makes sweeps resumable: one JSON
 file per cell, named by a sha256 of every parameter that changes the result (cell
 geometry, depth, limits, resolution, solver name and version), written atomically
 and checksummed; a corrupt cache file is detected and the cell recomputed.
@@ -20,14 +20,11 @@ mu_error, defined over (limit, i, j); attrs panels, reasons). None means
 """
 from __future__ import annotations
 
-import concurrent.futures as cf
-import contextlib
 import dataclasses
+import functools
 import hashlib
 import json
 import math
-import multiprocessing
-import os
 import pathlib
 import time
 import warnings
@@ -37,6 +34,7 @@ import numpy as np
 from .. import LIMITS, __version__
 from ..errors import CacheWarning, InputError, ShallowmassError, check_range  # noqa: F401 (CacheWarning re-exported)
 from ..resolution import RESOLUTION_RANGE, check_resolution, richardson
+from . import executors
 from .format import HEAVE_ZERO_REASON, make_dataset
 from .io import atomic_write
 from .ktable import KTable
@@ -382,79 +380,6 @@ def write_cache(path: pathlib.Path, key: str, cell: Cell, result: dict) -> None:
 
 
 # --------------------------------------------------------------------- run
-_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
-
-
-@contextlib.contextmanager
-def _single_thread_env():
-    """Set the thread variables to 1 while worker processes are started.
-
-    They must be in the environment before a worker imports numpy (OpenBLAS reads them
-    once, at load) and numba: a forked worker inherits a parent that has already loaded
-    both with one thread per core, and on 2 shared cores two workers x 2 threads each
-    ran a cell 2-9x slower (measured: docs/tables.md). Workers are therefore spawned,
-    with these variables set, and the parent's environment is restored afterwards."""
-    saved = {v: os.environ.get(v) for v in _THREAD_VARS}
-    for v in _THREAD_VARS:
-        os.environ[v] = "1"
-    try:
-        yield
-    finally:
-        for v, val in saved.items():
-            if val is None:
-                os.environ.pop(v, None)
-            else:
-                os.environ[v] = val
-
-
-def _worker_init():
-    # belt and braces (e.g. a pool created by the caller): numba's runtime thread count
-    for var in _THREAD_VARS:
-        os.environ.setdefault(var, "1")
-    import signal
-    import sys
-
-    if "numba" in sys.modules:
-        sys.modules["numba"].set_num_threads(1)
-    # Ctrl-C reaches the whole process group: the parent handles it (one line, exit 130)
-    # and ends the workers; without this each worker printed its own traceback
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _exit_with_parent()
-
-
-def _exit_with_parent():
-    """End this worker when the process that started it dies (SIGKILL included), instead
-    of computing on under PID 1: Linux delivers SIGKILL on the parent's death
-    (PR_SET_PDEATHSIG); everywhere a daemon thread also waits on the parent's sentinel
-    (a pipe that closes with the parent) and leaves with os._exit."""
-    import threading
-
-    parent = multiprocessing.parent_process()
-    ppid = os.getppid()
-    try:
-        import ctypes
-        import signal
-
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG = 1
-    except (OSError, AttributeError):
-        pass
-    if os.getppid() != ppid or (parent is not None and not parent.is_alive()):
-        os._exit(1)  # the parent died before the request took effect
-
-    def watch():
-        if parent is not None:
-            from multiprocessing.connection import wait
-
-            wait([parent.sentinel])
-        else:  # not started by multiprocessing: poll the parent id
-            while os.getppid() == ppid:
-                time.sleep(1.0)
-        os._exit(1)
-
-    threading.Thread(target=watch, name="shallowmass-parent-watch", daemon=True).start()
-
-
 def _cached_solve(cell, solver, cache_dir, sid):
     """Worker entry: solve and (if caching) write the cell's file from the worker, so a
     sweep interrupted at any point keeps every finished cell."""
@@ -536,15 +461,22 @@ def run_sweep(spec: SweepSpec, *, solver=None, workers=None, scheduler=None, cac
 
     bar = tqdm(total=len(cells), initial=len(results), desc="cells", unit="cell", disable=not progress)
     t0 = time.perf_counter()
+    def job(cache_dir):  # the worker's task: solve a cell, write it to cache_dir (None: no cache)
+        return functools.partial(_cached_solve, solver=solver, cache_dir=cache_dir, sid=sid)
+
+    def keep(cell, result):  # the client writes a cell the Dask workers could not
+        write_cache(_cache_path(cache, cell, sid), cell.key(sid), cell, result)
+
     try:
         if todo and scheduler is not None:
-            _run_dask(todo, solver, cache, sid, scheduler, results, bar, scheduler_timeout)
+            executors.run_dask(job, todo, scheduler, results=results, bar=bar, timeout=scheduler_timeout,
+                               cache=cache, keep=keep)
         elif todo and (workers == 1 or len(todo) == 1):
             for cell in todo:
-                results[cell] = _cached_solve(cell, solver, cache, sid)
+                results[cell] = _cached_solve(cell, solver=solver, cache_dir=cache, sid=sid)
                 bar.update()
         elif todo:
-            _run_pool(todo, solver, cache, sid, workers, results, bar)
+            executors.run_local(job(cache), todo, workers, results=results, bar=bar)
     except KeyboardInterrupt:
         bar.close()
         kept = (f"{len(results)} of {len(cells)} cells are saved in the cache {cache}; rerun the same "
@@ -557,100 +489,6 @@ def run_sweep(spec: SweepSpec, *, solver=None, workers=None, scheduler=None, cac
     wall = time.perf_counter() - t0
     return assemble(spec, results, solver_name=sid, creation_command=creation_command,
                     wall_seconds=wall, solved=len(todo))
-
-
-def _run_pool(todo, solver, cache, sid, workers, results, bar):
-    """Local spawned processes. On any exception (a failed cell, Ctrl-C) the queued
-    cells are cancelled and the workers ended at once, instead of waiting for the
-    whole sweep in the executor's shutdown."""
-    ctx = multiprocessing.get_context("spawn")
-    pool = cf.ProcessPoolExecutor(max_workers=workers or os.cpu_count(), mp_context=ctx,
-                                  initializer=_worker_init)
-    try:
-        with _single_thread_env():  # the workers are spawned by submit()
-            futures = {pool.submit(_cached_solve, cell, solver, cache, sid): cell for cell in todo}
-        for fut in cf.as_completed(futures):
-            results[futures[fut]] = fut.result()
-            bar.update()
-    except BaseException:
-        procs = list(getattr(pool, "_processes", {}).values())  # not public: no other handle
-        pool.shutdown(wait=False, cancel_futures=True)
-        for proc in procs:
-            with contextlib.suppress(Exception):
-                proc.terminate()
-        for proc in procs:
-            with contextlib.suppress(Exception):
-                proc.join(5.0)
-        raise
-    pool.shutdown(wait=True)
-
-
-def _probe_cache(path, token):
-    """On a worker: does this host see the client's cache directory (the token file)?"""
-    import socket
-
-    return socket.gethostname(), (pathlib.Path(path) / token).is_file()
-
-
-def _run_dask(todo, solver, cache, sid, scheduler, results, bar, timeout):
-    try:
-        from dask.distributed import Client, as_completed
-    except ImportError:
-        raise InputError(f"scheduler = {scheduler!r} needs Dask: install the extra with "
-                         "`pip install 'shallowmass[dask]'`") from None
-    own = not hasattr(scheduler, "submit")
-    if own:
-        try:
-            client = Client(scheduler, timeout=timeout)
-        except (OSError, TimeoutError) as exc:
-            raise InputError(f"scheduler = {scheduler!r}: no Dask scheduler answered within {timeout:g} s "
-                             f"({type(exc).__name__}); check the address or raise --scheduler-timeout") from None
-    else:
-        client = scheduler
-    try:
-        try:
-            client.wait_for_workers(1, timeout=timeout)
-        except TimeoutError:
-            n = len(client.scheduler_info().get("workers", {}))
-            raise InputError(f"scheduler = {client.scheduler.address!r} has {n} workers after waiting "
-                             f"{timeout:g} s for the first; start workers (`dask worker "
-                             f"{client.scheduler.address}`) or raise --scheduler-timeout") from None
-        worker_cache = cache
-        if cache is not None:
-            worker_cache = _shared_cache(client, cache)
-        futures = [client.submit(_cached_solve, cell, solver, worker_cache, sid, pure=False) for cell in todo]
-        index = {f.key: cell for f, cell in zip(futures, todo)}
-        for fut in as_completed(futures):
-            cell = index[fut.key]
-            results[cell] = fut.result()
-            if cache is not None and worker_cache is None:  # the workers cannot write it: we do
-                write_cache(_cache_path(cache, cell, sid), cell.key(sid), cell, results[cell])
-            bar.update()
-    finally:
-        if own:
-            client.close()
-
-
-def _shared_cache(client, cache):
-    """``cache`` if every worker sees it (a token file written here), else None with a
-    CacheWarning: the cells are then written by the client as they arrive."""
-    import secrets
-
-    token = f".shallowmass-probe-{secrets.token_hex(8)}"
-    probe = pathlib.Path(cache) / token
-    probe.write_text("probe\n", encoding="utf-8")
-    try:
-        seen = client.run(_probe_cache, str(cache), token)
-    finally:
-        with contextlib.suppress(OSError):
-            probe.unlink()
-    blind = [addr for addr, (_, ok) in seen.items() if not ok]
-    if not blind:
-        return cache
-    warnings.warn(f"cache {cache} is not visible from {len(blind)} of {len(seen)} Dask workers (e.g. "
-                  f"{blind[0]}, host {seen[blind[0]][0]}): it is not a shared directory; the cells are "
-                  "written by this process as they arrive", CacheWarning, stacklevel=3)
-    return None
 
 
 def assemble(spec: SweepSpec, results: dict, *, solver_name: str, creation_command: str = "",
