@@ -87,12 +87,7 @@ class _Stepping(RebindOnUnpickle):
 
         ``a[0]`` is the rudder command δ_cmd = a δ_max [rad]; with propeller control
         ``a[1]`` sets n_cmd = n0 (1 + a/2) [1/s] (floats for one ship, (n,) arrays for
-        a batch). The new state is in ``self._x``.
-
-        Raises
-        ------
-        RuntimeError
-            The model returned a non-finite state (a bug).
+        a batch). The new state is in ``self._x``; the caller checks it is finite.
         """
         core, u = self.core, self._u
         if u.ndim == 2:
@@ -103,11 +98,10 @@ class _Stepping(RebindOnUnpickle):
         self._eval()
         self._x[...] = self._xn
 
-    def _refuse_non_finite(self, finite):
-        """Raise when the model's new state is not finite (``finite`` False)."""
-        if not finite:
-            raise RuntimeError(f"the maneuver model returned a non-finite state {self._x.tolist()}; "
-                               f"this is a bug, please report it")
+    def _non_finite(self):
+        """Refuse a non-finite state from the model (a bug, never the user's input)."""
+        raise RuntimeError(f"the maneuver model returned a non-finite state {self._x.tolist()}; "
+                           f"this is a bug, please report it")
 
 
 def action_space(propeller_control):
@@ -219,7 +213,7 @@ class ShipEnv(_Stepping, gym.Env):
         self._advance(a)
         x = self._x.tolist()
         if not math.isfinite(sum(x)):
-            self._refuse_non_finite(False)
+            self._non_finite()
         self.time += self.core.dt
         obs, reward, terminated, info = self._task_step(x_before, x, a)
         self._ended = terminated
@@ -236,8 +230,9 @@ class ShipEnv(_Stepping, gym.Env):
         bounds = self.__dict__.get("_obs_bounds")
         if bounds is None:
             space = self.observation_space
-            bounds = self._obs_bounds = tuple(zip(space.low.tolist(), space.high.tolist()))
-        return np.array([lo if v < lo else hi if v > hi else v for v, (lo, hi) in zip(components, bounds)],
+            bounds = self._obs_bounds = (space.low.tolist(), space.high.tolist())
+        low, high = bounds
+        return np.array([lo if v < lo else hi if v > hi else v for v, lo, hi in zip(components, low, high)],
                         np.float32)
 
     def _model_info(self, info):
@@ -366,7 +361,8 @@ class BatchedShipEnv(_Stepping, VectorEnv):
         reset_mask = self._needs_reset.copy()
         x_before = self._x.T.copy()
         self._advance(a.T)
-        self._refuse_non_finite(np.isfinite(self._x).all())
+        if not np.isfinite(self._x).all():
+            self._non_finite()
         reward, terminated = self._task_step(x_before, self._x.T, a.T)
         reward, terminated, truncated = self._finish(reward, terminated, a, reset_mask)
         return self._obs(), reward, terminated, truncated, self._info()

@@ -214,7 +214,9 @@ class ChannelTransitEnv(ShipEnv):
         t, g, P = channel_task, self._g.tolist(), self._layout
         self._event = event = int(t.events(x, g, P, self.task))
         reward = float(t.reward(self.core, x_before[X0], x, g, P, a, self._a_prev, event, self.task))
-        return self._obs(x, g), reward, event != t.NO_EVENT, self._info(g)
+        obs = self._observe(t.observation(self.core, x, g, P))
+        return obs, reward, event != t.NO_EVENT, self._model_info(t.info(g, self._used.tolist(), event,
+                                                                          self.core.h_valid))
 
     def _obs_raw(self):
         """The observation before the guard clip (float64)."""
@@ -222,14 +224,12 @@ class ChannelTransitEnv(ShipEnv):
                                                           self._layout),
                                  channel_task.OBS_LOW, channel_task.OBS_HIGH, clip=False)
 
-    def _obs(self, x=None, g=None):
-        x = self._x.tolist() if x is None else x
-        g = self._g.tolist() if g is None else g
-        return self._observe(channel_task.observation(self.core, x, g, self._layout))
+    def _obs(self):
+        return self._observe(channel_task.observation(self.core, self._x.tolist(), self._g.tolist(), self._layout))
 
-    def _info(self, g=None):
-        g = self._g.tolist() if g is None else g
-        return self._model_info(channel_task.info(g, self._used.tolist(), self._event, self.core.h_valid))
+    def _info(self):
+        return self._model_info(channel_task.info(self._g.tolist(), self._used.tolist(), self._event,
+                                                  self.core.h_valid))
 
     # -- rendering ----------------------------------------------------------
     _FRAME_PX = (360, 640)  # the channel is long: a tall frame
