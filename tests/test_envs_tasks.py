@@ -151,3 +151,34 @@ def test_task_parameters_are_checked_once_for_both_environments():
         channel_task.ChannelTask(ukc_min=-1.0)
     with pytest.raises(dataclasses.FrozenInstanceError):
         heading_task.HeadingTask(deep_fraction=0.2).deep_fraction = 0.5
+
+
+def test_channel_batch_of_several_equals_singles_over_whole_episodes():
+    # each sub-environment's channel and start replayed in a single env; LOS steers every
+    # ship to its channel's end (or an event): equal step for step up to its episode's end
+    n = 3
+    vec = ChannelTransitVectorEnv(n, backend="vm")
+    vobs, _ = vec.reset(seed=8)
+    singles, policies = [], []
+    for i in range(n):
+        env = ChannelTransitEnv()
+        env.reset(seed=0)
+        env._use_bathymetry(vec.bathymetry(i))  # the layout round trip is exact
+        env._x[:], env._g[:], env._used[:] = vec._x[i], vec._g[i], vec._used[i]
+        assert np.array_equal(env._obs(), vobs[i])
+        singles.append(env)
+        policies.append(LOSChannel())
+    live = np.ones(n, bool)
+    events = [None] * n
+    for _ in range(300):
+        a = np.stack([p(o) for p, o in zip(policies, vobs)]).astype(np.float32)
+        vobs, vrew, vterm, vtrunc, vinfo = vec.step(a)
+        for i in np.flatnonzero(live):
+            obs, r, term, _, info = singles[i].step(a[i])
+            assert np.array_equal(obs, vobs[i]) and r == vrew[i] and term == vterm[i]
+            assert info["event"] == vinfo["event"][i] and info["ukc_over_d"] == vinfo["ukc_over_d"][i]
+            if term:
+                live[i], events[i] = False, info["event"]
+        if not live.any():
+            break
+    assert events == ["arrived"] * n  # whole episodes: LOS arrives (docs/envs.md: 50 of 50 held-out channels)
