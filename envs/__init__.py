@@ -7,9 +7,10 @@ matplotlib is never imported until a frame is rendered):
 - ``ShallowWater/ChannelTransit-v0`` — :class:`envs.channel.ChannelTransitEnv`
 
 Batched versions (Gymnasium vector API, one CasADi ``map`` call per step):
-``envs.vector.HeadingControlVectorEnv``, also through
-``gymnasium.make_vec("ShallowWater/HeadingControl-v0", num_envs=n, vectorization_mode="vector_entry_point")``.
-Documentation: docs/envs.md.
+``envs.vector.HeadingControlVectorEnv`` and ``envs.vector.ChannelTransitVectorEnv``, also
+through ``gymnasium.make_vec(id, num_envs=n, vectorization_mode="vector_entry_point")``.
+Each task is defined once in :mod:`envs.tasks` and shared by both versions.
+Documentation: docs/envs.md (with "Adding an environment").
 """
 from gymnasium.envs.registration import register, registry
 
