@@ -110,6 +110,12 @@ def panel_exact(p, v, n, c, diam, in_plane):
                         np.asarray(in_plane, bool))
 
 
+def _take(a, idx):
+    """a[idx] for indices known to be valid (np.take without its bounds checks: the
+    gathers are a large share of the close-pair rules' time)."""
+    return a.take(idx, mode="clip")
+
+
 def _workers():
     """Threads of the numpy back end: the CPUs this process may use (numpy releases the
     GIL in its array loops; numba's parallel loops use the same number by default)."""
@@ -212,120 +218,83 @@ def assemble_rankine(points, corners, normals, centroids, areas, diams, gpts, gw
     """
     lim2 = (mid * mid) * diams * diams
     lim1 = (near * near) * diams * diams
-    # image maps with the same mirror (s_x, s_y) — the families of one symmetry image —
-    # share the horizontal offsets of every pair: one task each
-    groups = {}
-    for t, tr in enumerate(transforms):
-        groups.setdefault((float(tr[0]), float(tr[1])), []).append(t)
 
-    def one(ts):
-        _rankine_images(ts, transforms, points, corners, normals, centroids, areas, diams, gpts, gwts,
-                        lim1, lim2, VS, VD)
+    def one(t):
+        _rankine_image(t, transforms[t], points, corners, normals, centroids, areas, diams, gpts, gwts,
+                       lim1, lim2, VS, VD)
 
-    _parallel(one, list(groups.values()))
+    _parallel(one, range(len(transforms)))
 
 
-def _soa(a):
-    return tuple(np.ascontiguousarray(a[..., k]) for k in range(a.shape[-1]))
-
-
-def _rankine_images(ts, transforms, points, corners, normals, centroids, areas, diams, gpts, gwts, lim1,
-                    lim2, VS, VD):
-    """Columns ``ts`` of :func:`assemble_rankine` (image maps with one mirror (s_x, s_y)):
-    the centroid rule for all pairs, in blocks of rows, then the 2×2 Gauss rule and the
-    exact integral for the pairs closer than mid and near diameters."""
+def _rankine_image(t, tr, points, corners, normals, centroids, areas, diams, gpts, gwts, lim1, lim2,
+                   VS, VD):
+    """Column t of :func:`assemble_rankine`: all pairs (i, j) for the image map ``tr``."""
     n = points.shape[0]
     rows = max(1, BLOCK // max(n, 1))
-    qx, qy, qz = _soa(points)
-    images = []
-    for t in ts:
-        tr = transforms[t]
-        ic, nrm, cen, igp = image_panels(corners, normals, centroids, gpts, tr)
-        # per-panel data of the close-pair rules as contiguous 1-D arrays: gathers from
-        # small contiguous arrays are the cheap ones in numpy (row gathers + transposes
-        # measured 5x slower)
-        gauss = [c for k in range(4) for c in (*_soa(igp[:, k]), np.ascontiguousarray(gwts[:, k]))]
-        gauss += list(_soa(nrm))
-        exact = [c for k in range(4) for c in _soa(ic[:, k])] + list(_soa(cen)) + list(_soa(nrm)) + [diams]
-        images.append((t, bool(tr[0] == 1.0 and tr[1] == 1.0 and tr[2] == 1.0 and tr[3] == 0.0),
-                       _soa(cen), _soa(nrm), gauss, exact))
-    cx, cy, _ = images[0][2]  # the horizontal centroid and normal images are the group's
-    nx, ny, _ = images[0][3]
+    ident = bool(tr[0] == 1.0 and tr[1] == 1.0 and tr[2] == 1.0 and tr[3] == 0.0)
+    ic, nrm, cen, igp = image_panels(corners, normals, centroids, gpts, tr)
+    # columns as contiguous 1-D arrays: the gathers below read small arrays
+    cx, cy, cz = (np.ascontiguousarray(cen[:, k]) for k in range(3))
+    nx, ny, nz = (np.ascontiguousarray(nrm[:, k]) for k in range(3))
+    gq = [[np.ascontiguousarray(igp[:, k, c]) for c in range(3)] for k in range(4)]
+    gw = [np.ascontiguousarray(gwts[:, k]) for k in range(4)]
+    vq = [tuple(np.ascontiguousarray(ic[:, k, c]) for c in range(3)) for k in range(4)]
+    qx, qy, qz = (np.ascontiguousarray(points[:, k]) for k in range(3))
+    VSt = VS[t].reshape(-1)
+    VDt = VD[t].reshape(-1)
     for i0 in range(0, n, rows):
         i1 = min(n, i0 + rows)
         dx = qx[i0:i1, None] - cx
         dy = qy[i0:i1, None] - cy
-        dxy2 = dx * dx
-        dxy2 += dy * dy
-        numxy = nx * dx
-        numxy += ny * dy
-        for t, ident, cen, nrm, gauss, exact in images:
-            # same operation order as the numba loop: (dx² + dy²) + dz², (n_x dx + n_y dy) + n_z dz
-            dz = qz[i0:i1, None] - cen[2]
-            r2 = dz * dz
-            r2 += dxy2
-            num = nrm[2] * dz
-            num += numxy
-            with np.errstate(divide="ignore", invalid="ignore"):
-                r = np.sqrt(r2)
-                np.divide(areas, r, out=VS[t, i0:i1])
-                num *= areas
-                r *= r2
-                np.divide(num, r, out=VD[t, i0:i1])
-            close = r2 < lim2  # mid and near pairs of the block
-            if close.any():
-                _close_pairs(close, i0, i1, n, r2, ident, (qx, qy, qz), gauss, exact, lim1,
-                             VS[t, i0:i1], VD[t, i0:i1])
-
-
-def _close_pairs(close, i0, i1, n, r2, ident, q, gauss_cols, exact_cols, lim1, VSb, VDb):
-    """2×2 Gauss rule (mid) and exact integrals (near, and the self panel) in the row
-    block i0:i1 (outputs VSb, VDb, its rows of one column t).
-
-    The Gauss rule runs densely over the block's columns that hold a close pair (a
-    quarter to a half of them on slender bodies): numpy's gathers cost ~10 ns per number,
-    so the few wasted evaluations are cheaper than gathering the mid pairs' data. The
-    near pairs (~6 %) gather. ``gauss_cols``: 19 arrays (N,) of the image Gauss points and
-    weights (x, y, z, w per point) and the image normal; ``exact_cols``: 19 arrays (N,)
-    of the image corners, centroid, normal and diameter; q: the collocation points."""
-    qx, qy, qz = q
-    cols = np.flatnonzero(close.any(axis=0))
-    sub = close[:, cols]
-    r2s = r2[:, cols]
-    near = r2s < lim1[cols]
-    if ident:
-        rows = np.arange(i0, i1)
-        near |= rows[:, None] == cols[None, :]  # the self panel: exact (principal value)
-    mid = sub & ~near
-    if mid.any():
-        px, py, pz = qx[i0:i1, None], qy[i0:i1, None], qz[i0:i1, None]
-        g = [c[cols] for c in gauss_cols]
-        mx, my, mz = g[16], g[17], g[18]
-        s = 0.0
-        d = 0.0
+        dz = qz[i0:i1, None] - cz
+        r2 = dx * dx
+        r2 += dy * dy
+        r2 += dz * dz
+        num = nx * dx
+        num += ny * dy
+        num += nz * dz
         with np.errstate(divide="ignore", invalid="ignore"):
+            r = np.sqrt(r2)
+            np.divide(areas, r, out=VS[t, i0:i1])
+            num *= areas
+            r *= r2
+            np.divide(num, r, out=VD[t, i0:i1])
+        close = np.flatnonzero(r2 < lim2)  # mid and near pairs of the block
+        if not close.size:
+            continue
+        ii, jj = np.divmod(close, n)
+        ii += i0
+        r2c = r2.reshape(-1)[close]
+        selfp = (ii == jj) if ident else np.zeros(close.size, bool)
+        gauss = (r2c >= lim1[jj]) & ~selfp
+        gi, gj = ii[gauss], jj[gauss]
+        if gi.size:
+            px, py, pz = _take(qx, gi), _take(qy, gi), _take(qz, gi)
+            mx, my, mz = _take(nx, gj), _take(ny, gj), _take(nz, gj)
+            s = np.zeros(gi.size)
+            d = np.zeros(gi.size)
             for k in range(4):
-                ex = px - g[4 * k]
-                ey = py - g[4 * k + 1]
-                ez = pz - g[4 * k + 2]
+                ex = px - _take(gq[k][0], gj)
+                ey = py - _take(gq[k][1], gj)
+                ez = pz - _take(gq[k][2], gj)
                 q2 = ex * ex + ey * ey + ez * ez
                 qq = np.sqrt(q2)
-                w = g[4 * k + 3]
-                s = s + w / qq
-                d = d + w * (mx * ex + my * ey + mz * ez) / (q2 * qq)
-        VSb[:, cols] = np.where(mid, s, VSb[:, cols])
-        VDb[:, cols] = np.where(mid, d, VDb[:, cols])
-    ni, nj = np.nonzero(sub & near)
-    if ni.size:
-        ej = cols[nj]
-        ei = ni + i0
-        p = [c.take(ei, mode="clip") for c in q]  # indices are valid: no bounds checks
-        e = [c.take(ej, mode="clip") for c in exact_cols]
-        selfp = (ei == ej) if ident else np.zeros(ei.size, bool)
-        s, d = _panel_exact(tuple(p), [tuple(e[3 * k:3 * k + 3]) for k in range(4)], tuple(e[15:18]),
-                            tuple(e[12:15]), e[18], selfp)
-        VSb[ni, ej] = s
-        VDb[ni, ej] = d
+                w = _take(gw[k], gj)
+                s += w / qq
+                d += w * (mx * ex + my * ey + mz * ez) / (q2 * qq)
+            flat = gi * n + gj
+            VSt[flat] = s
+            VDt[flat] = d
+        exact = ~gauss
+        if exact.any():
+            ei, ej = ii[exact], jj[exact]
+            s, d = _panel_exact((_take(qx, ei), _take(qy, ei), _take(qz, ei)),
+                                [tuple(_take(c, ej) for c in vk) for vk in vq],
+                                (_take(nx, ej), _take(ny, ej), _take(nz, ej)),
+                                (_take(cx, ej), _take(cy, ej), _take(cz, ej)), _take(diams, ej), selfp[exact])
+            flat = ei * n + ej
+            VSt[flat] = s
+            VDt[flat] = d
 
 
 def _lagrange(x):
