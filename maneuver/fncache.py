@@ -12,7 +12,9 @@ The model's own Functions (the depth coefficients and the right-hand side given 
 ``MMGModel.coefficients`` / ``dynamics_c``: ~25 ms of SX construction per model) are kept
 the same way by :func:`model_functions`, keyed by the factor Function's serialised form,
 every ship field, the model, the correction set, the options and the source text of
-maneuver/model.py, params.py, state.py and the correction-set modules.
+maneuver/model.py, params.py, state.py and the correction-set modules. The parsed ship file
+(:func:`parsed_toml`, ``<user cache>/ships/``, keyed by the file's contents) spares the
+command line tomllib.
 
 Key (sha256): the cache format, the CasADi and shallowmass versions, the source text of
 the modules that build the Function and read the squat coefficients (maneuver/inertia.py,
@@ -122,10 +124,10 @@ def _key(ship, table_path, extrapolate, kind) -> str | None:
     return _sha(json.dumps(ident, sort_keys=True).encode())
 
 
-def _entry_path(key: str, prefix: str = "k_of_d_over_h") -> pathlib.Path:
+def _entry_path(key: str, prefix: str = "k_of_d_over_h", folder: str = "casadi") -> pathlib.Path:
     from shallowmass.cachedir import cache_dir
 
-    return cache_dir("casadi", create=False) / f"{prefix}-{key[:32]}.json"
+    return cache_dir(folder, create=False) / f"{prefix}-{key[:32]}.json"
 
 
 def _read_body(path: pathlib.Path, key: str, parse):
@@ -294,3 +296,52 @@ def model_functions(ident: dict, kfun, build):
     _write_body(entry, key, {"coefficients": coefficients.serialize(), "dynamics_c": dynamics_c.serialize(),
                              "names": list(names)})
     return coefficients, dynamics_c, names
+
+
+def parsed_toml(raw: bytes, parse):
+    """A parsed TOML document (a ship file) from the disk cache, keyed by its contents.
+
+    Parsing the ship file costs the import of tomllib and the parse (~12 ms of the command
+    line's start-up); the parsed document is kept as JSON (``<user cache>/ships/``), which keeps every TOML value a
+    ship file holds (strings, integers, floats to the last bit, lists) and is read in well
+    under a millisecond.
+
+    Parameters
+    ----------
+    raw : bytes
+        The file's contents.
+    parse : callable
+        ``parse(raw) -> dict``, called on a miss (it raises for invalid TOML: nothing is
+        cached then).
+
+    Returns
+    -------
+    dict
+        The parsed document.
+
+    Warns
+    -----
+    FunctionCacheWarning
+        An entry is unusable (rebuilt) or cannot be written.
+    """
+    if not _enabled():
+        return parse(raw)
+    key = _sha(b"toml\0" + str(FORMAT).encode() + b"\0" + raw)
+    entry = _entry_path(key, "toml", folder="ships")
+
+    def check(body):
+        if not isinstance(body.get("document"), dict):
+            raise ValueError("no document")
+        return body["document"]
+
+    hit = _read_body(entry, key, check)
+    if hit is not None:
+        return hit
+    doc = parse(raw)
+    try:
+        text = json.dumps(doc)
+    except (TypeError, ValueError):  # e.g. a TOML date: not kept, parsed every time
+        return doc
+    if json.loads(text) == doc:  # only what JSON gives back unchanged
+        _write_body(entry, key, {"document": doc})
+    return doc

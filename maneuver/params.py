@@ -15,7 +15,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import pathlib
-import tomllib
 
 from shallowmass.errors import InputError, check_range
 
@@ -261,11 +260,18 @@ def _check_squat(ship):
 
 
 def _read(path: pathlib.Path) -> dict:
-    try:
-        with open(path, "rb") as fh:
-            return tomllib.load(fh)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"ship file {str(path)!r} is not valid TOML: {exc}") from None
+    from . import fncache
+
+    def parse(raw):
+        import tomllib
+
+        try:
+            return tomllib.loads(raw.decode("utf-8"))
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+            raise InputError(f"ship file {str(path)!r} is not valid TOML: {exc}") from None
+
+    # parsed once per file contents and kept (maneuver/fncache.py): no tomllib on a hit
+    return fncache.parsed_toml(path.read_bytes(), parse)
 
 
 def ship_from_dict(data: dict, *, origin: str = "<dict>") -> Ship:

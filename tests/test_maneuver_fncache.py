@@ -164,3 +164,40 @@ def test_key_digest_is_sha256():
 
     data = b"k_of_d_over_h" * 1000
     assert fncache._sha(data) == hashlib.sha256(data).hexdigest()
+
+
+def test_parsed_ship_file_from_the_cache_equals_the_toml_parse(cache, monkeypatch, tmp_path):
+    import tomllib
+
+    from maneuver.params import DATA_DIR, ship_from_dict
+
+    for name in ("kvlcc2", "kvlcc2_full"):
+        path = DATA_DIR / f"{name}.toml"
+        ref = ship_from_dict(tomllib.loads(path.read_text()), origin=str(path))  # the reference: tomllib
+        assert load_ship(name) == ref  # miss: parsed and written
+        assert load_ship(name) == ref  # hit: from the JSON entry
+        assert fncache.parsed_toml(path.read_bytes(), lambda raw: 1 / 0) == tomllib.loads(path.read_text())
+    assert len(list((cache.parent / "ships").glob("toml-*.json"))) == 2
+    # a changed file is another entry; invalid TOML is an InputError and is not cached
+    import dataclasses
+
+    user = tmp_path / "ship.toml"
+    user.write_text((DATA_DIR / "kvlcc2.toml").read_text() + "\n# another file: another entry\n")
+    mine = load_ship(str(user))
+    assert mine == dataclasses.replace(load_ship("kvlcc2"), name=mine.name, source=mine.source)
+    assert len(list((cache.parent / "ships").glob("toml-*.json"))) == 3
+    user.write_text("[geometry\nL = 1")
+    with pytest.raises(Exception, match="not valid TOML"):
+        load_ship(str(user))
+    assert len(list((cache.parent / "ships").glob("toml-*.json"))) == 3
+
+
+def test_damaged_toml_entry_is_detected_and_reparsed(cache):
+    ref = load_ship("kvlcc2")
+    (entry,) = (cache.parent / "ships").glob("toml-*.json")
+    doc = json.loads(entry.read_text())
+    doc["body"]["document"]["geometry"]["L"] = 99.0  # checksum no longer matches
+    entry.write_text(json.dumps(doc))
+    with pytest.warns(fncache.FunctionCacheWarning, match="unusable"):
+        again = load_ship("kvlcc2")
+    assert again == ref and again.L != 99.0

@@ -82,7 +82,7 @@ def test_turning_command_line_imports_only_what_it_runs(tmp_path):
     out = json.loads(p.stdout.strip().splitlines()[-1])
     assert out["rc"] == 0
     not_needed = ("maneuver.scenarios", "shallowmass.plotting", "shallowmass.tables", "shallowmass.estimate",
-                  "matplotlib", "xarray", "scipy", "csv")
+                  "matplotlib", "xarray", "scipy", "csv", "tomllib", "_hashlib")
     assert [m for m in not_needed if m in out["mods"]] == []
 
 
