@@ -226,3 +226,52 @@ def test_green_pm_takes_a_custom_representation():
         assert np.allclose(x, y, rtol=1e-14, atol=1e-14)
     with pytest.raises(InputError, match="rep = .*not valid"):
         green_pm(P, Q, h, rep=object())
+
+
+def test_numpy_back_end_runs_a_custom_representation(mesh, default):
+    # backend="numpy" builds its table from green.regular too (not from its own kernel):
+    # ImageSeries through the numpy lookup gives the default to rounding (1e-12 of the
+    # largest entry, as on the numba path above), and the live-hook check: F = 0 through
+    # the numpy back end equals F = 0 through the numba back end (the same table, two
+    # lookups that agree to ~6e-16, tests/test_bem_backend.py) and differs from the default.
+    h = HD * mesh.draft
+    mu_np, attrs = _mu(mesh, green=Wrapped(ImageSeries(h)), backend="numpy")
+    assert '"backend": "numpy"' in attrs["settings"] and '"green": "Wrapped"' in attrs["settings"]
+    assert np.nanmax(np.abs(mu_np - default)) < 1e-12 * _scale(default)
+
+    class NoRegular(GreenFunction):
+        def __init__(self, h):
+            self.h = h
+
+        def regular(self, R, Z):
+            R, Z = self.points(R, Z)
+            return np.zeros_like(R), np.zeros_like(R), np.zeros_like(R)
+
+    zero_np, _ = _mu(mesh, green=NoRegular(h), backend="numpy")
+    zero_nb, _ = _mu(mesh, green=NoRegular(h), backend="numba")
+    assert np.nanmax(np.abs(zero_np - zero_nb)) < 1e-12 * _scale(zero_nb)
+    assert np.nanmax(np.abs(zero_np - default)) > 1e-2 * _scale(default)
+    # without the table (direct calls) and with the 2x2 Gauss rule the numpy back end
+    # calls green.regular per pair, as the numba back end does (same numpy code)
+    for kw in ({"regular_table": False}, {"regular_rule": "gauss4"}):
+        a, _ = _mu(mesh, green=Wrapped(ImageSeries(h)), backend="numpy", **kw)
+        b, _ = _mu(mesh, green=Wrapped(ImageSeries(h)), backend="numba", **kw)
+        assert np.nanmax(np.abs(a - b)) < 1e-12 * _scale(b), kw
+
+
+def test_green_in_deep_water_is_refused_unless_deep(mesh):
+    # deep water has no regular part: a finite-depth representation there is a mistake
+    # (it used to be ignored silently); a representation of h = inf is accepted.
+    with pytest.raises(InputError, match=r"green = .* h_over_d = inf"):
+        solve(mesh, h_over_d=math.inf, green=FastGreen(HD * mesh.draft))
+
+    class Deep(GreenFunction):
+        h = math.inf
+
+        def regular(self, R, Z):
+            R, Z = self.points(R, Z)
+            return np.zeros_like(R), np.zeros_like(R), np.zeros_like(R)
+
+    a = solve(mesh, h_over_d=math.inf, green=Deep())["mu"].values
+    b = solve(mesh, h_over_d=math.inf)["mu"].values
+    assert np.array_equal(a, b, equal_nan=True)

@@ -457,8 +457,17 @@ def _regular_general(VS, VD, points, qpts, qwts, normals, transforms, famsign, n
             VD[2 * s + 1, i0:i0 + rows] = b1
 
 
+def _regular_by_green(VS, VD, points, qpts, qwts, normals, transforms, green):
+    """A custom representation without the table: its ``regular`` on whole (N, N, q)
+    arrays of every image map (shallowmass.bem.regular's direct path, numba-free)."""
+    from .regular import _regular_values_numpy
+
+    _regular_values_numpy(VS, VD, points, qpts, qwts, normals, transforms, green)
+    return 0.0
+
+
 def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym, h,
-                   centroid_rule=True, table=True):
+                   centroid_rule=True, table=True, green=None):
     """Regular (smooth) part of the finite-depth kernel in the influence matrices.
 
     The numba path of :func:`shallowmass.bem.regular.regular_values` in numpy.
@@ -488,6 +497,10 @@ def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym,
         With the centroid rule, interpolate the kernel from a table (TABLE_PER_H nodes
         per h, cubic) instead of calling it per pair (direct calls above
         MAX_TABLE_NODES table nodes, as the numba path).
+    green : shallowmass.green.GreenFunction or None
+        None: the table from the numpy twin of the production kernel; a representation:
+        the table from ``green.regular`` on the same grid (:func:`shallowmass.bem.regular.green_table`),
+        so a custom representation runs through the same lookup as on the numba path.
 
     Returns
     -------
@@ -497,6 +510,8 @@ def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym,
     from .regular import FAMILY_SIGN_INFINITE, MAX_TABLE_NODES
 
     tab_per_h = 40  # _regular_numba.TABLE_PER_H (not imported: that module imports numba)
+    if green is not None and not centroid_rule:
+        return _regular_by_green(VS, VD, points, qpts, qwts, normals, transforms, green)
     if not centroid_rule:
         _regular_general(VS, VD, points, qpts, qwts, normals, transforms, FAMILY_SIGN_INFINITE, nsym, h)
         return 0.0
@@ -504,8 +519,15 @@ def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym,
     d = h / tab_per_h
     tab = None
     if table and (rmax / d + 4) * (5 * tab_per_h + 1) <= MAX_TABLE_NODES:
-        tab = _Table(build_table(h, rmax, tab_per_h), d, h)
+        if green is None:
+            tab = _Table(build_table(h, rmax, tab_per_h), d, h)
+        else:
+            from .regular import green_table
+
+            tab = _Table(green_table(green, h, rmax, tab_per_h), d, h)
     else:
         d = 0.0
+        if green is not None:  # no table: green.regular per pair, as shallowmass.bem.regular does it
+            return _regular_by_green(VS, VD, points, qpts, qwts, normals, transforms, green)
     _regular_centroid(VS, VD, points, areas, normals, transforms, FAMILY_SIGN_INFINITE, nsym, h, tab)
     return d

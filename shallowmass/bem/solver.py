@@ -175,13 +175,21 @@ def _check_inputs(mesh, *, h_over_d, limits, rho, near_ratio, mid_ratio, output,
                          "without return_potentials")
     if regular_rule not in ("centroid", "gauss4"):
         raise InputError(f"regular_rule = {regular_rule!r} is not valid; expected 'centroid' or 'gauss4'")
-    if green is not None and not callable(getattr(green, "regular", None)):
-        raise InputError(f"green = {green!r} is not valid; expected None (the numba kernel) or an object "
-                         "with a method regular(R, Z) -> (F, F_R, F_Z), e.g. shallowmass.green.series")
+    deep = math.isinf(hd)
+    if green is not None:
+        from ..green.interface import check_green
+
+        if deep:
+            # deep water has no regular part: a representation of a finite depth is a mistake
+            gh = getattr(green, "h", None)
+            if not (isinstance(gh, (int, float)) and math.isinf(gh)):
+                raise InputError(f"green = {green!r} is for depth h = {gh!r} m but h_over_d = inf (deep water, "
+                                 "no regular part: green is not used); pass green=None or a finite h_over_d")
+        else:
+            check_green(green, hd * mesh.draft)
     if not isinstance(backend, str) or backend not in BACKENDS:
         raise InputError(f"backend = {backend!r} is not valid; expected one of {BACKENDS}")
     on_violation = check_on_violation(on_violation)
-    deep = math.isinf(hd)
     d = mesh.draft
     return _Inputs(limits=limits, rho=rho, hd=hd, near_ratio=near_ratio, mid_ratio=mid_ratio,
                    on_violation=on_violation, backend=backend, deep=deep, h=math.inf if deep else hd * d, d=d)
@@ -292,11 +300,12 @@ def _assemble(panels, plan, inp, *, green, regular_rule, regular_table):
     if not inp.deep:
         qp, qw = quadrature_points(corners, cents, areas, regular_rule)
         centroid = regular_rule == "centroid"
-        if backend == "numpy" and green is None:
+        if backend == "numpy":
             from ._assembly_numpy import regular_values as regular_numpy
 
             table_step = regular_numpy(VS[nt:], VD[nt:], cents, areas, qp, qw, normals, plan.transforms,
-                                       plan.nimg, inp.h, centroid_rule=centroid, table=regular_table)
+                                       plan.nimg, inp.h, centroid_rule=centroid, table=regular_table,
+                                       green=green)
         else:
             table_step = regular_values(VS[nt:], VD[nt:], cents, areas, qp, qw, normals, plan.transforms,
                                         plan.nimg, inp.h, green, centroid_rule=centroid, table=regular_table)
@@ -453,10 +462,14 @@ def solve(mesh, *, h_over_d=math.inf, limits=LIMITS, rho=1025.0, deep_reference=
     heave_c1_zero : bool, default False
         At K = 0 in finite depth, give the paper's C₁ := 0 values for modes of net flux
         Q ≠ 0 (labelled in ``reasons``) instead of NaN.
-    green : object or None, default None
+    green : shallowmass.green.GreenFunction or None, default None
         None: the production kernel (shallowmass.green.kernels.f_regular, or its numpy
-        twin on the numpy back end); else an object with ``regular(R, Z) -> (F, F_R,
-        F_Z)`` [1/m, 1/m²] for the smooth part of f.
+        twin on the numpy back end); else a representation of depth h = h_over_d·draft
+        whose ``regular(R, Z) -> (F, F_R, F_Z)`` [1/m, 1/m²] gives the smooth part of f
+        (checked by :func:`shallowmass.green.check_green`; on either back end its values
+        on the table grid feed the same lookup; docs/green.md, "A custom
+        representation"). In deep water only a representation with h = inf is accepted
+        (there is no smooth part).
     regular_rule : {"centroid", "gauss4"}, default "centroid"
         Quadrature of the smooth part over a panel.
     near_ratio, mid_ratio : float, defaults 3 and 8
