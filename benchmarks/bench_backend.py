@@ -81,7 +81,7 @@ def main(argv=None):
         best = {}
         for _ in range(args.repeat):
             for backend in ("numba", "numpy"):
-                wall, cpu, r = _time(lambda: solve(mesh, h_over_d=1.5, output="arrays", backend=backend))
+                wall, cpu, r = _time(lambda m=mesh, b=backend: solve(m, h_over_d=1.5, output="arrays", backend=b))
                 t = json.loads(r.attrs["timings"])
                 asm = t["assembly_rankine"] + t["assembly_regular"]
                 old = best.get(backend)

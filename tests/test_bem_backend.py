@@ -88,7 +88,7 @@ def test_table_equals_the_numba_table(h, rmax):
 
 def _regimes(mesh, transforms):
     """Pair counts (near, mid, far) of the Rankine rules over all image maps."""
-    _, normals, cents, _, diams = flat_panels(mesh)
+    _, _, cents, _, diams = flat_panels(mesh)
     counts = np.zeros(3, int)
     for sx, sy, sz, oz in transforms:
         img = cents * [sx, sy, sz] + [0.0, 0.0, oz]
@@ -218,7 +218,7 @@ def test_numpy_backend_and_auto_import_no_numba():
 def test_auto_takes_numba_for_a_large_solve():
     from shallowmass.bem.solver import AUTO_NUMPY_MAX_PAIRS, choose_backend
 
-    n = int(math.isqrt(AUTO_NUMPY_MAX_PAIRS // 16))
+    n = math.isqrt(AUTO_NUMPY_MAX_PAIRS // 16)
     assert choose_backend("numpy", 10 ** 6, 16) == "numpy"
     assert choose_backend("numba", 10, 16) == "numba"
     assert choose_backend("auto", n + 1, 16) == "numba"

@@ -365,12 +365,21 @@ def _regular_block(i, j, VS, VD, points, areas, normals, transforms, famsign, ns
     zst = [table.z_stencil(Z) for Z in Zs] if table is not None else None
     nxj, nyj, nzj = normals[j, 0], normals[j, 1], normals[j, 2]
     nxi, nyi, nzi = normals[i, 0], normals[i, 1], normals[i, 2]
+    n = len(px)
+    fij = i * n + j  # flat indices: 1-D puts are ~3x cheaper than 2-D fancy assignment
+    fji = jo * n + io
+    aj = areas[j]
+    ai = areas[io]
     for s in range(nsym):
         t0 = s * nfam
         sx, sy = transforms[t0, 0], transforms[t0, 1]
         dx = px[i] - sx * px[j]
         dy = py[i] - sy * py[j]
         R = np.sqrt(dx * dx + dy * dy)
+        # the horizontal parts of n'·∇ shared by the four families (same expressions as
+        # the numba loop, so the same values)
+        hij = dx * sx * nxj + dy * sy * nyj
+        hji = dx * nxi + dy * nyi
         rst = table.r_stencil(R) if table is not None else None
         pos = R > 0.0
         Rsafe = np.where(pos, R, 1.0)
@@ -384,7 +393,7 @@ def _regular_block(i, j, VS, VD, points, areas, normals, transforms, famsign, ns
                 F, FR, FZ = f_regular(R, Z, h)
             radial = np.where(pos, FR / Rsafe, 0.0)
             c = famsign[f]
-            dn_ij = -radial * (dx * sx * nxj + dy * sy * nyj) - FZ * sz * nzj
+            dn_ij = -radial * hij - FZ * sz * nzj
             s0 = s0 + F
             s1 = s1 + c * F
             dij0 = dij0 + dn_ij
@@ -402,24 +411,20 @@ def _regular_block(i, j, VS, VD, points, areas, normals, transforms, famsign, ns
                     FRs = FR - R / r3 + R / rp3
                     FZs = -(FZ - Z / r3) + Zp / rp3
                 radial_s = np.where(pos, FRs / Rsafe, 0.0)
-                dn_ji = radial_s * (dx * nxi + dy * nyi) - FZs * nzi
+                dn_ji = radial_s * hji - FZs * nzi
                 s0j = s0j + Fs
                 s1j = s1j + c * Fs
             else:
-                dn_ji = radial * (dx * nxi + dy * nyi) + FZ * nzi
+                dn_ji = radial * hji + FZ * nzi
                 s0j = s0j + F
                 s1j = s1j + c * F
             dji0 = dji0 + dn_ji
             dji1 = dji1 + c * dn_ji
-        VS[2 * s, i, j] = areas[j] * s0
-        VS[2 * s + 1, i, j] = areas[j] * s1
-        VD[2 * s, i, j] = areas[j] * dij0
-        VD[2 * s + 1, i, j] = areas[j] * dij1
-        ai = areas[io]
-        VS[2 * s, jo, io] = ai * s0j[off]
-        VS[2 * s + 1, jo, io] = ai * s1j[off]
-        VD[2 * s, jo, io] = ai * dji0[off]
-        VD[2 * s + 1, jo, io] = ai * dji1[off]
+        for col, vij, vji, out in ((2 * s, s0, s0j, VS), (2 * s + 1, s1, s1j, VS),
+                                   (2 * s, dij0, dji0, VD), (2 * s + 1, dij1, dji1, VD)):
+            flat = out[col].reshape(-1)
+            flat[fij] = aj * vij
+            flat[fji] = ai * vji[off]
 
 
 def _regular_general(VS, VD, points, qpts, qwts, normals, transforms, famsign, nsym, h):
