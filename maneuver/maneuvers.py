@@ -417,10 +417,11 @@ def imo_criteria(model: M.MMGModel, *, full_scale_length=None, full_scale_speed=
     Vf = sh.speed if full_scale_speed is None else check_range("full_scale_speed", full_scale_speed, 0, None, lo_open=True)
     LV = Lf / Vf
     res = {"L_over_V_s": LV}
+    hd, dh = float(h_over_d), model.d_over_h(h_over_d)  # one check for the five runs
     ig = Integrators(model)
     worst = {"advance_L": 0.0, "tactical_diameter_L": 0.0}
     for side in (35.0, -35.0):
-        _, met = turning(model, rudder_deg=side, h_over_d=h_over_d, integrators=ig)
+        _, met = _turning(model, hd, dh, rudder_deg=side, integrators=ig)
         worst["advance_L"] = max(worst["advance_L"], met["advance_L"])
         worst["tactical_diameter_L"] = max(worst["tactical_diameter_L"], met["tactical_diameter_L"])
     res["advance_L"] = worst["advance_L"]
@@ -428,15 +429,15 @@ def imo_criteria(model: M.MMGModel, *, full_scale_length=None, full_scale_speed=
     res["advance_ok"] = worst["advance_L"] <= 4.5
     res["tactical_diameter_ok"] = worst["tactical_diameter_L"] <= 5.0
     # initial turning: 10 deg rudder, distance travelled until 10 deg heading change
-    ds, _ = turning(model, rudder_deg=10.0, h_over_d=h_over_d, integrators=ig,
-                    t_final=20.0 * sh.L / sh.speed)
+    ds, _ = _turning(model, hd, dh, rudder_deg=10.0, integrators=ig,
+                     t_final=20.0 * sh.L / sh.speed)
     t = ds["time"].values
     t10 = _hermite_root(t, ds["psi"].values, ds["r"].values, math.radians(10.0))
     s = np.concatenate([[0.0], np.cumsum(0.5 * (ds["speed"].values[1:] + ds["speed"].values[:-1]) * np.diff(t))])
     res["initial_turning_distance_L"] = float(np.interp(t10, t, s)) / sh.L
     res["initial_turning_ok"] = res["initial_turning_distance_L"] <= 2.5
-    _, z10 = zigzag(model, angle_deg=10.0, h_over_d=h_over_d, integrators=ig)
-    _, z20 = zigzag(model, angle_deg=20.0, h_over_d=h_over_d, integrators=ig)
+    _, z10 = _zigzag(model, hd, dh, angle_deg=10.0, integrators=ig)
+    _, z20 = _zigzag(model, hd, dh, angle_deg=20.0, integrators=ig)
     lim1 = 10.0 if LV < 10 else (20.0 if LV >= 30 else 5.0 + 0.5 * LV)
     lim2 = 25.0 if LV < 10 else (40.0 if LV >= 30 else 17.5 + 0.75 * LV)
     res.update({

@@ -220,3 +220,13 @@ def test_run_scenarios_takes_h_over_d_and_the_deprecated_depths(tmp_path):
     assert old == rows and {r["h_over_d"] for r in rows} == {1.5}
     with pytest.raises(InputError, match="not both"):
         run_scenarios(tmp_path / "c", h_over_d=(2.0,), depths=(1.5,), **kw)
+
+
+def test_imo_criteria_checks_the_depth_once(monkeypatch):
+    from maneuver.maneuvers import imo_criteria
+
+    model = M.MMGModel(SHIP, model="deep")
+    c = _Counter(monkeypatch)
+    res = imo_criteria(model)
+    assert c.n["h_over_d"] == 1  # five runs, one entry point
+    assert res["tactical_diameter_L"] > 0 and "all_ok" in res
