@@ -54,7 +54,7 @@ def bench_lookups(table_path=None):
 def bench_sweep(workers, resolution, spec=None):
     import os
 
-    from shallowmass.sweep import SweepSpec, run_sweep
+    from shallowmass.tables.sweep import SweepSpec, run_sweep
 
     spec = spec or SweepSpec(resolution=resolution)
     print(f"load average before: {os.getloadavg()[0]:.2f}")
@@ -85,7 +85,7 @@ def main(argv=None):
     args = p.parse_args(argv)
     bench_lookups(args.table)
     if args.sweep:
-        from shallowmass.sweep import SweepSpec
+        from shallowmass.tables.sweep import SweepSpec
 
         res = int(args.resolution) if args.resolution.isdigit() else args.resolution
         bench_sweep(args.workers, res)

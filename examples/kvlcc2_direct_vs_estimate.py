@@ -42,8 +42,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     from shallowmass.errors import AccuracyWarning
-    from shallowmass.estimate import estimate_ship
-    from shallowmass.hull import hull_table
+    from shallowmass.tables.estimate import estimate_ship
+    from shallowmass.tables.hull import hull_table
     from shallowmass.mesh import kvlcc2_like, offsets_mesh
     from shallowmass.tables import KTable, load_table
 

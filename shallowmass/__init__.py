@@ -17,7 +17,7 @@ LIMITS = ("zero", "infinite")
 # numba, xarray or scipy until one of them is used).
 _EXPORTS = {
     "solve": "shallowmass.bem", "solve_ellipsoid": "shallowmass.bem",
-    "load_table": "shallowmass.tables", "estimate_ship": "shallowmass.estimate",
+    "load_table": "shallowmass.tables", "estimate_ship": "shallowmass.tables.estimate",
     "squat": "shallowmass.squat",
 }
 __all__ = ["LIMITS", "__version__", *sorted(_EXPORTS)]

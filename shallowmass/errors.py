@@ -140,5 +140,5 @@ def import_failure_text(exc: ImportError) -> str:
 class CacheWarning(UserWarning):
     """A cache file was unusable (corrupt or foreign) and its cell is recomputed.
 
-    Also: a cache is not shared with the Dask workers (shallowmass.sweep).
+    Also: a cache is not shared with the Dask workers (shallowmass.tables.sweep).
     """

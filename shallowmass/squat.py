@@ -1256,7 +1256,7 @@ def squat_series(coef: SquatCoefficients, speed, *, h=None):
         Water depth [m] per sample, finite and > the draft, broadcast with
         ``speed``; default the coefficients' own depth. The coefficients stay those
         of ``coef.h_over_d``; to follow a varying depth, interpolate C_s, C_θ from a
-        table (shallowmass.squat_table) instead.
+        table (shallowmass.tables.squat) instead.
 
     Returns
     -------

@@ -51,7 +51,7 @@ def test_fig6_potential_csv_against_the_exact_curve(tmp_path):
     # the written CSV: deep rows within 2.5e-4 of -(a/2) cos(alpha) (as above); the
     # finite-depth rows have a larger |phi| at the keel (the bottom image pushes the
     # flow sideways: measured -0.55 at h/d = 2 vs -0.50 deep)
-    import shallowmass.reproduce_paper as rp
+    import shallowmass.paper.body_figures as rp
 
     paths = rp.reproduce_fig6(tmp_path, levels=(6, 8), potential_resolution=16,
                               potential_h_over_d=(math.inf, 2.0))

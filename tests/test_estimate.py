@@ -164,3 +164,16 @@ def test_kvlcc2_like_estimate_vs_direct_bem():
     for q in ("k22", "k66"):
         assert abs(got[("zero", q)]["rel_difference"]) < 0.05, got[("zero", q)]
     assert all(r["bem"] > 1.0 for r in rows if math.isfinite(r["bem"]))
+    # the estimate column is estimate_ship's at h = (h/d) d (one code path, h/d passed as is)
+    est = estimate_ship(320.0, 58.0, 20.8, 0.8098, 1.5 * 20.8)
+    for r in rows:
+        assert r["estimate"] == est[r["limit"]][r["quantity"]] or not math.isfinite(r["estimate"])
+
+
+def test_compare_ship_checks_the_ship_before_the_bem():
+    # a bad block coefficient is refused by name before any solve runs (mesh=None would
+    # fail inside the BEM otherwise)
+    from shallowmass.tables.estimate import compare_ship
+
+    with pytest.raises(InputError, match=r"Cb = 1.5 is outside"):
+        compare_ship(None, 320.0, 58.0, 20.8, 1.5, [1.5])

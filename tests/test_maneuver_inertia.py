@@ -36,8 +36,8 @@ def test_deep_water_is_bit_for_bit_the_deep_model(corrected, deep):
 @pytest.mark.parametrize("h", [1.2, 1.5, 2.0, 4.0, 20.0])
 def test_factors_are_the_paper_estimate(corrected, h):
     # independent path: the table's numpy interpolator KTable.k at the effective depth of
-    # shallowmass.estimate.effective_h_over_d (paper eq. 3.9); same interpolant -> 1e-12
-    from shallowmass.estimate import effective_h_over_d
+    # shallowmass.tables.estimate.effective_h_over_d (paper eq. 3.9); same interpolant -> 1e-12
+    from shallowmass.tables.estimate import effective_h_over_d
     from shallowmass.tables import load_table
 
     sh = corrected.ship

@@ -7,7 +7,7 @@ import pytest
 from shallowmass.cli import main
 from shallowmass.errors import InputError
 from shallowmass.resolution import RESOLUTION_RANGE
-from shallowmass.sweep import SweepSpec
+from shallowmass.tables.sweep import SweepSpec
 
 RANGE = f"[{RESOLUTION_RANGE[0]}, {RESOLUTION_RANGE[1]}]"
 

@@ -136,13 +136,22 @@ def estimate_ship(L, B, d, Cb, depth, *, table: KTable | None = None, extrapolat
     AccuracyWarning
         Outside the chart (see above).
     """
-    L = check_range("L", L, 0, lo_open=True)
-    B = check_range("B", B, 0, lo_open=True)
-    d = check_range("d", d, 0, lo_open=True)
-    Cb = check_range("Cb", Cb, 0, 1, lo_open=True)
+    L, B, d, Cb = _check_ship(L, B, d, Cb)
     depth = check_range("depth", depth, d, allow_inf=True)  # h < d: the ship is aground
+    return _estimate(L, B, d, Cb, depth, depth / d, table=table, extrapolate=extrapolate)
+
+
+def _check_ship(L, B, d, Cb):
+    """L, B, d [m] > 0 and Cb [-] in (0, 1], checked (InputError naming the parameter)."""
+    return (check_range("L", L, 0, lo_open=True), check_range("B", B, 0, lo_open=True),
+            check_range("d", d, 0, lo_open=True), check_range("Cb", Cb, 0, 1, lo_open=True))
+
+
+def _estimate(L, B, d, Cb, depth, hd, *, table, extrapolate):
+    """estimate_ship on checked inputs, the depth given both in metres and as h/d (a
+    caller that holds h/d passes it as it is instead of a product divided straight back)."""
     table = load_table() if table is None else table
-    LB, Bd, hd = L / B, B / d, depth / d
+    LB, Bd = L / B, B / d
     he = effective_h_over_d(hd, Cb)
     notes, outside_notes = [], []
     for name, v, nodes in (("L/B", LB, table.L_over_B), ("B/d", Bd, table.B_over_d)):
@@ -247,13 +256,20 @@ def compare_ship(mesh, L, B, d, Cb, h_over_d_values, *, table: KTable | None = N
     -------
     list of dict
         h_over_d, h_e_over_d [-], limit, quantity, estimate, bem [-], rel_difference [-].
+
+    Raises
+    ------
+    InputError
+        For L, B, d <= 0, Cb outside (0, 1] (checked before the BEM runs) or an h/d
+        outside (1, inf].
     """
+    L, B, d, Cb = _check_ship(L, B, d, Cb)
     direct = bem_ship(mesh, h_over_d_values)
     rows = []
     for hd in h_over_d_values:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", AccuracyWarning)
-            est = estimate_ship(L, B, d, Cb, hd * d, table=table)
+            est = _estimate(L, B, d, Cb, hd * d, float(hd), table=table, extrapolate=False)
         for limit, modes in MODES.items():
             for m in modes:
                 e, b = est[limit][f"k{m}"], direct[float(hd)][limit][f"k{m}"]
