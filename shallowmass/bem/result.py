@@ -28,10 +28,38 @@ MATRIX_VARS = {
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class SolveArrays:
-    """Numbers of one solve: ``limits`` (names), 6×6 matrices per limit (arrays of shape
-    (len(limits), 6, 6): added_mass [kg, kg m, kg m²], mu, mu_deep, k [-], defined [bool],
-    mu_error [-]), asymmetry [-] per limit, and ``attrs`` (as the Dataset's: panels, h [m],
-    d [m], h_over_d, rho [kg/m³], volume [m³], version, settings/timings/reasons JSON)."""
+    """Numbers of one solve as plain numpy arrays (no xarray import).
+
+    The same variables and attributes as the Dataset of :func:`shallowmass.bem.solve`;
+    the matrices have shape (len(limits), 6, 6), indices i, j = 1..6 for surge, sway,
+    heave, roll, pitch, yaw (docs/conventions.md). μ_ij = m_ij/(ρV l^k) with l = 1 m,
+    so μ carries [m], [m²] where a rotation index enters (k = number of rotation indices).
+
+    Parameters
+    ----------
+    limits : tuple of str
+        Frequency limit names, a subset of ("zero", "infinite") in solve order.
+    added_mass : numpy.ndarray, shape (L, 6, 6)
+        Added mass m_ij (2.26) [kg, kg m, kg m²].
+    mu : numpy.ndarray, shape (L, 6, 6)
+        μ_ij = m_ij/(ρV l^k), l = 1 m (2.27) [-, m, m²].
+    mu_deep : numpy.ndarray, shape (L, 6, 6)
+        μ_ij in deep water on the same mesh [-, m, m²].
+    k : numpy.ndarray, shape (L, 6, 6)
+        k_ij = μ_ij(h)/μ_ij(∞) (2.28) [-] (NaN where undefined or where μ_ij(∞) is
+        negligible, |μ_ij(∞)| ≤ 1e-8 of the diagonal scale).
+    defined : numpy.ndarray of bool, shape (L, 6, 6)
+        False where the entry has no solution (K = 0 in finite depth with a net
+        source flux Q ≠ 0; the value is NaN and the reason is in attrs["reasons"]).
+    mu_error : numpy.ndarray, shape (L, 6, 6)
+        Error estimate of μ [-, m, m²] (NaN: none from a single mesh).
+    asymmetry : numpy.ndarray, shape (L,)
+        max |m_ij − m_ji|/sqrt(m_ii m_jj) before symmetrising [-], per limit.
+    attrs : dict
+        As the Dataset's attributes: panels, h [m] (inf: deep), d [m], h_over_d [-],
+        rho [kg/m³], volume [m³], version, and the JSON strings settings, timings,
+        reasons (and checks, once :mod:`.checks` ran).
+    """
 
     limits: tuple
     added_mass: np.ndarray
@@ -44,11 +72,47 @@ class SolveArrays:
     attrs: dict
 
     def matrix(self, var, limit):
-        """6×6 array of ``var`` at ``limit``."""
+        """6×6 array of one variable at one frequency limit.
+
+        Parameters
+        ----------
+        var : str
+            A matrix variable: "added_mass", "mu", "mu_deep", "k", "defined" or "mu_error".
+        limit : str
+            One of ``self.limits``.
+
+        Returns
+        -------
+        numpy.ndarray, shape (6, 6)
+            The matrix, in the variable's unit [kg, kg m, kg m²] for added_mass, [-, m, m²]
+            for mu, mu_deep, mu_error, [-] for k (a view, not a copy).
+
+        Raises
+        ------
+        ValueError
+            From ``tuple.index`` when ``limit`` is not in ``self.limits`` (and
+            AttributeError for an unknown ``var``); not an InputError: callers pass
+            names they took from the object.
+        """
         return getattr(self, var)[self.limits.index(limit)]
 
     def to_dataset(self, *, extra=None, extra_coords=None):
-        """The labelled xarray.Dataset (coords limit, i, j)."""
+        """The labelled xarray.Dataset (coords limit, i, j; mode_i, mode_j the mode names).
+
+        Parameters
+        ----------
+        extra : dict, optional
+            Further data variables ``{name: (dims, values, attrs)}`` (e.g. a Richardson
+            result's per-mesh values), merged after the standard ones.
+        extra_coords : dict, optional
+            Further coordinates, merged after limit, i, j, mode_i, mode_j.
+
+        Returns
+        -------
+        xarray.Dataset
+            Variables of :data:`MATRIX_VARS` and asymmetry, with their netCDF attributes
+            (units in them), and a copy of ``attrs`` as the Dataset's attributes.
+        """
         import xarray as xr
 
         ii = np.arange(1, 7)
@@ -63,13 +127,43 @@ class SolveArrays:
 
     @classmethod
     def from_dataset(cls, ds):
-        """The arrays of a solve Dataset (also of a Richardson result)."""
+        """The arrays of a solve Dataset (also of a Richardson result).
+
+        Parameters
+        ----------
+        ds : xarray.Dataset
+            A Dataset of :func:`shallowmass.bem.solve` or :meth:`to_dataset`; further
+            variables (e.g. per-mesh values) are ignored.
+
+        Returns
+        -------
+        SolveArrays
+            The same numbers, units as in :class:`SolveArrays`.
+
+        Raises
+        ------
+        KeyError
+            From xarray when ``ds`` lacks one of the variables of :data:`MATRIX_VARS`
+            or asymmetry.
+        """
         limits = tuple(str(v) for v in ds.limit.values)
         arrays = {name: np.asarray(ds[name].values) for name in MATRIX_VARS}
         return cls(limits=limits, asymmetry=np.asarray(ds["asymmetry"].values), attrs=dict(ds.attrs), **arrays)
 
     def to_dict(self):
-        """JSON-ready dict (see :func:`shallowmass.bem.result_to_dict`)."""
+        """JSON-ready dict (see :func:`shallowmass.bem.result_to_dict`).
+
+        Deep water is written as h_over_d and h null with "deep": true
+        (docs/conventions.md); non-finite matrix entries become null.
+
+        Returns
+        -------
+        dict
+            Keys mu, added_mass, k, mu_deep, mu_error ({limit: 6×6 nested lists} in
+            the units of :class:`SolveArrays`), defined, h_over_d [-], deep, deep_water,
+            panels, d [m], rho [kg/m³], volume [m³], version, h [m], modes, settings,
+            timings, reasons and, where present, checks.
+        """
         out = {}
         for var in ("mu", "added_mass", "k", "mu_deep", "mu_error"):
             out[var] = {lim: _matrix_or_none(self.matrix(var, lim)) for lim in self.limits}
