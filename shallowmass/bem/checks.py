@@ -51,13 +51,50 @@ ON_VIOLATION = ("raise", "label")
 
 
 def check_on_violation(value):
+    """The ``on_violation`` argument of :func:`shallowmass.bem.solve`, checked.
+
+    Parameters
+    ----------
+    value : str
+        "raise" (a PhysicsError for a failed physics check) or "label" (the affected
+        limit comes back undefined, with the reason).
+
+    Returns
+    -------
+    str
+        ``value`` unchanged.
+
+    Raises
+    ------
+    InputError
+        When ``value`` is not one of :data:`ON_VIOLATION`.
+    """
     if value not in ON_VIOLATION:
         raise InputError(f"on_violation = {value!r} is not valid; expected one of {ON_VIOLATION}")
     return value
 
 
 def check_size(name, value):
-    """InputError unless value [m] lies in SIZE_RANGE; returns float(value)."""
+    """One length of the body, checked against :data:`SIZE_RANGE`.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the message.
+    value : float
+        The length [m]; valid range [1e-4, 1e5] m (SIZE_RANGE, both ends included).
+
+    Returns
+    -------
+    float
+        ``float(value)`` [m].
+
+    Raises
+    ------
+    InputError
+        When the value is outside SIZE_RANGE or NaN, naming the parameter, value and range.
+        (A value ``float()`` cannot convert raises its ValueError/TypeError unchanged.)
+    """
     lo, hi = SIZE_RANGE
     v = float(value)
     if not (lo <= v <= hi):
@@ -68,7 +105,21 @@ def check_size(name, value):
 
 
 def body_extents(mesh):
-    """(length, beam, draft) [m] of the complete body (symmetry images included)."""
+    """Extents of the complete body, symmetry images included.
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        The (possibly half or quarter) body mesh; z points down, the free surface at z = 0.
+
+    Returns
+    -------
+    length, beam : float
+        Extents in x and y [m] (a mirrored axis doubles the stored half).
+    draft : float
+        Largest z of a vertex [m]. Non-finite vertices give inf/NaN here (overflow
+        warnings suppressed) so that :func:`check_mesh_size` can name them.
+    """
     v = mesh.vertices
     with np.errstate(over="ignore", invalid="ignore"):
         lo, hi = v.min(axis=0), v.max(axis=0)
@@ -81,6 +132,19 @@ def body_extents(mesh):
 
 
 def check_mesh_size(mesh):
+    """Every extent of the body (length, beam, draft) checked against :data:`SIZE_RANGE`.
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        The body mesh (see :func:`body_extents`).
+
+    Raises
+    ------
+    InputError
+        When the length, beam or draft is non-finite or outside [1e-4, 1e5] m, naming
+        the mesh, the extent and its value.
+    """
     for name, value in zip(("length", "beam", "draft"), body_extents(mesh)):
         if not math.isfinite(value) or not (SIZE_RANGE[0] <= value <= SIZE_RANGE[1]):
             lo, hi = SIZE_RANGE
@@ -90,7 +154,25 @@ def check_mesh_size(mesh):
 
 
 def resolution_violation(mesh, h):
-    """None, or the text of the resolution check's failure in depth h [m] (finite)."""
+    """The text of the resolution check's failure in finite depth, or None when it passes.
+
+    The check: the largest ratio of a panel's diameter to its gap to the bottom
+    (:func:`shallowmass.mesh.checks.keel_gap_ratio`) is at most :data:`KEEL_ERROR_RATIO`.
+    A non-finite ratio (keel contact, h/d = 1) passes here: it has its own AccuracyWarning.
+
+    Parameters
+    ----------
+    mesh : shallowmass.mesh.Mesh
+        The body mesh.
+    h : float
+        Water depth [m], finite and > the draft.
+
+    Returns
+    -------
+    str or None
+        The message (panel, diameter [m], ratio [-], gap [m], limit and the remedy), or
+        None.
+    """
     from ..mesh.checks import keel_gap_ratio
 
     ratio, k = keel_gap_ratio(mesh, h)
@@ -108,11 +190,32 @@ def resolution_violation(mesh, h):
 def physics_violations(mu, modes_ok, lscale, *, deep_mu=None, system=""):
     """Violations of the physics checks for one 6x6 matrix of mu (2.27 with l = 1 m).
 
-    mu       : (6, 6) mu_ij of one system [-, m, m^2].
-    modes_ok : (6,) bool, the modes whose entries are physical values (others excluded).
-    lscale   : the body's half-length l [m] (scales rotations to the translations' units).
-    deep_mu  : the same mesh's deep-water mu (finite depth only): depth check.
-    Returns (list of (check, text), smallest eigenvalue of M' relative to its largest).
+    Finiteness, then positive semi-definiteness of M' = S μ S (S = diag(1, 1, 1, 1/l,
+    1/l, 1/l)) and of its diagonal within :data:`SPD_TOL`, then (with ``deep_mu``)
+    k_ii ≥ 1 − :data:`DEPTH_TOL` (Kelvin's minimum-energy theorem; module docstring).
+
+    Parameters
+    ----------
+    mu : numpy.ndarray, shape (6, 6)
+        μ_ij of one system (one limit, one depth) [-, m, m²].
+    modes_ok : numpy.ndarray of bool, shape (6,)
+        The modes whose entries are physical values (the others are excluded).
+    lscale : float
+        The body's half-length l [m], > 0 (scales rotations to the translations' units).
+    deep_mu : numpy.ndarray, shape (6, 6), optional
+        The same mesh's deep-water μ [-, m, m²] (finite depth only): enables the depth
+        check. None: no depth check.
+    system : str
+        Prefix of every message (limit and depth of the system).
+
+    Returns
+    -------
+    violations : list of tuple of str
+        (check, text) pairs, check one of "finite", "positive", "depth"; empty when all
+        pass.
+    min_eigenvalue : float
+        Smallest eigenvalue of M' over its largest [-] (NaN when no mode is checked, a
+        value is not finite or there is no positive eigenvalue).
     """
     out = []
     js = np.flatnonzero(modes_ok)
@@ -154,7 +257,21 @@ def physics_violations(mu, modes_ok, lscale, *, deep_mu=None, system=""):
 
 
 def raise_or_label(violations, *, remedy):
-    """PhysicsError with every violation, or nothing."""
+    """Raise one PhysicsError quoting every violation, or return when there is none.
+
+    Parameters
+    ----------
+    violations : list of tuple of str
+        (check, text) pairs as :func:`physics_violations` gives them.
+    remedy : str
+        What the user can do, appended to the message.
+
+    Raises
+    ------
+    PhysicsError
+        When ``violations`` is not empty; the message joins every text, the remedy and
+        the alternative on_violation='label'.
+    """
     if violations:
         text = "; ".join(v for _, v in violations)
         raise PhysicsError(f"{text}. Remedy: {remedy} (or pass on_violation='label' for a result "
@@ -164,14 +281,38 @@ def raise_or_label(violations, *, remedy):
 def check_arrays(limits, arrays, attrs, on_violation="raise", *, before=()):
     """Run the physics checks on the numbers of one solve, in place.
 
-    limits : limit names; arrays : dict of numpy arrays (limit, 6, 6) with at least mu,
-    mu_deep, defined (and added_mass, k, which label mode also clears); attrs : the
-    result's attributes (h_over_d, length_scale, reasons JSON), updated with ``checks``
-    (JSON: per limit "passed" or the failed checks, and ``min_eigenvalue`` /
-    ``min_eigenvalue_deep`` — the smallest eigenvalue of M' over its largest, null where
-    not computed). Violations (and the texts in ``before``, e.g. of the resolution
-    check) raise PhysicsError, or with on_violation="label" turn every entry of the
-    affected limit undefined (NaN, defined = false) with the reason in ``reasons``.
+    Every limit is checked in its own depth and, in finite depth, its deep reference
+    too (:func:`physics_violations`). Violations (and the texts in ``before``, e.g. of
+    the resolution check) raise PhysicsError, or with on_violation="label" turn every
+    entry of the affected limit undefined (NaN, defined = false) with the reason in
+    ``reasons``.
+
+    Parameters
+    ----------
+    limits : sequence of str
+        Limit names, in the order of the arrays' first axis.
+    arrays : dict of numpy.ndarray
+        Arrays of shape (limit, 6, 6) with at least mu, mu_deep [-, m, m²] and defined
+        (and added_mass [kg, kg m, kg m²], k [-], which label mode also clears);
+        modified in place in label mode.
+    attrs : dict
+        The result's attributes: h_over_d [-] (inf: deep), length_scale [m] and the
+        reasons JSON. Updated in place with ``checks`` (JSON: per limit "result",
+        "passed" or the failed checks, and ``min_eigenvalue`` / ``min_eigenvalue_deep``
+        — the smallest eigenvalue of M' over its largest [-], null where not computed)
+        and, in label mode, ``reasons``.
+    on_violation : str
+        "raise" (default) or "label". Not validated here (:func:`check_on_violation`
+        does that at the API): any value other than "raise" labels.
+    before : sequence of str
+        Texts of checks that failed before the solve (resolution), reported as
+        "resolution" violations of every limit.
+
+    Raises
+    ------
+    PhysicsError
+        With on_violation="raise", when any check of any limit failed (one error
+        quoting all of them, via :func:`raise_or_label`).
     """
     import json
 
@@ -219,7 +360,29 @@ def check_arrays(limits, arrays, attrs, on_violation="raise", *, before=()):
 
 
 def check_result(ds, on_violation="raise", *, before=()):
-    """check_arrays on an xarray.Dataset of a solve (e.g. a Richardson value); returns ds."""
+    """:func:`check_arrays` on an xarray.Dataset of a solve (e.g. a Richardson value).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A solve result with added_mass, mu, mu_deep, k, defined and the attributes
+        :func:`check_arrays` reads; modified in place (values and attrs).
+    on_violation : str
+        "raise" (default) or "label", as in :func:`check_arrays`.
+    before : sequence of str
+        Texts of earlier failed checks, as in :func:`check_arrays`.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``ds`` itself, with ``checks`` in its attributes (and, in label mode, the
+        affected limits set undefined).
+
+    Raises
+    ------
+    PhysicsError
+        With on_violation="raise", when a check failed.
+    """
     arrays = {var: ds[var].values for var in ("added_mass", "mu", "mu_deep", "k", "defined")}
     check_arrays([str(x) for x in ds["limit"].values], arrays, ds.attrs, on_violation, before=before)
     for var, a in arrays.items():
