@@ -29,6 +29,18 @@ def _depth(text):
 
 
 def register(subparsers):
+    """Add the ``solve`` subcommand (ellipsoid or hull mesh, depth, limits, options) to the parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The subparsers of the ``shallowmass`` parser.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The subcommand's parser (its ``func`` default is :func:`run`).
+    """
     p = subparsers.add_parser(
         "solve", help="added-mass matrix of an ellipsoid or a hull mesh at K=0 / K=inf",
         description="Boundary-element solve of the 6x6 added-mass matrix (Kan & Haraguchi 1984) "
@@ -63,10 +75,35 @@ def register(subparsers):
 
 
 def compute(args):
-    """The solve result for parsed arguments: a shallowmass.bem.result.SolveArrays (numpy
-    arrays; no xarray on the command line's path: start-up, benchmarks/bench_startup.py).
-    The assembly back end is ``--backend`` (default "auto": numpy, without numba's import
-    and compile, for one small solve; shallowmass.bem.solver.choose_backend)."""
+    """The solve result for parsed ``shallowmass solve`` arguments, as numpy arrays.
+
+    No xarray on the command line's path (start-up, benchmarks/bench_startup.py). The
+    assembly back end is ``--backend`` (default "auto": numpy, without numba's import
+    and compile, for one small solve; shallowmass.bem.solver.choose_backend).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The options of :func:`register`: ellipsoid (a, b, c [m]) or mesh (file),
+        h_over_d (text: a number ≥ 1 or "inf"/"infinity"/"deep"), limit, panels
+        (resolution N, ellipsoid only), high, rho [kg/m³] (> 0), heave_c1_zero,
+        on_violation, backend (optional, default "auto") and json.
+
+    Returns
+    -------
+    shallowmass.bem.result.SolveArrays
+        The result of :func:`shallowmass.bem.solve` (mesh) or
+        :func:`shallowmass.bem.solve_ellipsoid` with ``output="arrays"``.
+
+    Raises
+    ------
+    InputError
+        For an --h-over-d that is not a number ≥ 1 or "inf", an --rho ≤ 0, --resolution
+        or --high with --mesh, --high together with --resolution; and, from the solver
+        and the mesh reader, a bad half-axis, resolution or mesh (MeshError).
+    PhysicsError
+        From the solver with --on-violation raise, when a physics check fails.
+    """
     from ..bem import solve, solve_ellipsoid
 
     hd = _depth(args.h_over_d)
@@ -90,7 +127,22 @@ def compute(args):
 
 
 def format_table(ds):
-    """Human-readable text of a solve result (SolveArrays, or a Dataset)."""
+    """Human-readable text of a solve result.
+
+    One header line (mesh, panels, h/d, d [m], volume [m³], ρ [kg/m³]), then per limit
+    the upper triangle of μ_ij (entries zero by symmetry left out) with k(h/d), the
+    error estimate and the added mass in kg, kg m or kg m², and the timings.
+
+    Parameters
+    ----------
+    ds : shallowmass.bem.result.SolveArrays or xarray.Dataset
+        A solve result (a Dataset is converted with SolveArrays.from_dataset).
+
+    Returns
+    -------
+    str
+        The text, lines joined by newlines, no trailing newline.
+    """
     from ..bem.result import MODES, SolveArrays
 
     if not isinstance(ds, SolveArrays):
@@ -136,6 +188,27 @@ def format_table(ds):
 
 
 def run(args):
+    """Solve and print the result as a table (or JSON with --json) on standard output.
+
+    UndefinedWarning is silenced: undefined entries are reported in the output itself.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The options of ``shallowmass solve`` (see :func:`compute`).
+
+    Returns
+    -------
+    int
+        0 once the result is printed (errors propagate; the CLI maps them to exit 2).
+
+    Raises
+    ------
+    InputError
+        From :func:`compute`, for bad options or a bad mesh.
+    PhysicsError
+        From :func:`compute`, when a physics check fails with --on-violation raise.
+    """
     from ..bem import result_to_dict
 
     with warnings.catch_warnings():
