@@ -106,6 +106,13 @@ DOCUMENTED_MODULES = (
     "shallowmass.commands.table",
     "shallowmass.commands.reproduce",
     "shallowmass.commands.estimate",
+    "shallowmass.bem.analytic",
+    "shallowmass.bem.assembly",
+    "shallowmass.bem.checks",
+    "shallowmass.bem.panels",
+    "shallowmass.bem.result",
+    "shallowmass.commands.solve",
+    "shallowmass.commands.squat",
 )
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
