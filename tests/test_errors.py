@@ -100,3 +100,10 @@ def test_mesh_operations_name_bad_arguments():
         concatenate([m, "not a mesh"])
     with pytest.raises(MeshError, match=r"faces must have shape \(nf, 3\) or \(nf, 4\), got \(2,\)"):
         canonical_faces([1, 2])
+
+
+def test_body_size_that_is_not_a_number_names_the_parameter():
+    from shallowmass.bem.checks import check_size
+
+    with pytest.raises(InputError, match=r"a = 'x' is not a number; expected a length in \[0.0001, 100000\] m"):
+        check_size("a", "x")

@@ -92,11 +92,14 @@ def check_size(name, value):
     Raises
     ------
     InputError
-        When the value is outside SIZE_RANGE or NaN, naming the parameter, value and range.
-        (A value ``float()`` cannot convert raises its ValueError/TypeError unchanged.)
+        When the value is not a number, NaN or outside SIZE_RANGE, naming the parameter,
+        value and range.
     """
     lo, hi = SIZE_RANGE
-    v = float(value)
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} = {value!r} is not a number; expected a length in [{lo:g}, {hi:g}] m") from None
     if not (lo <= v <= hi):
         raise InputError(f"{name} = {v:g} m is outside the supported size range [{lo:g}, {hi:g}] m "
                          "(panel geometry over- or underflows in float64 far outside it); scale the body "

@@ -14,7 +14,13 @@ import warnings
 
 from ..errors import InputError, UndefinedWarning, check_range
 
-UNDEFINED_TEXT = "undefined (K=0, Q≠0: no solution in finite depth)"
+
+
+def _undefined_text():
+    # the solver's own wording (one definition; imported here, after the solve, not at start-up)
+    from ..bem.solver import UNDEFINED_REASON
+
+    return UNDEFINED_REASON
 
 
 def _depth(text):
@@ -172,7 +178,7 @@ def format_table(ds):
                 name = MODES[i] if i == j else f"{MODES[i][:5]}-{MODES[j][:5]}"
                 key = f"{lim},{i + 1},{j + 1}"
                 if not math.isfinite(mu[i, j]):
-                    lines.append(f"  {i + 1:>2} {j + 1:>2}  {name:<12} {UNDEFINED_TEXT}")
+                    lines.append(f"  {i + 1:>2} {j + 1:>2}  {name:<12} {reasons.get(key, _undefined_text())}")
                     continue
                 ktxt = f"{kk[i, j]:9.4f}" if math.isfinite(kk[i, j]) else f"{'-':>9}"
                 etxt = f"{err[i, j]:9.2e}" if math.isfinite(err[i, j]) else f"{'-':>9}"
@@ -217,7 +223,7 @@ def run(args):
         ds = compute(args)
     if args.json:
         d = result_to_dict(ds)
-        d["undefined_text"] = UNDEFINED_TEXT
+        d["undefined_text"] = _undefined_text()
         print(json.dumps(d, indent=1, allow_nan=False))
     else:
         print(format_table(ds))

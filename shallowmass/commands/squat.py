@@ -14,7 +14,7 @@ import math
 import sys
 import warnings
 
-from ..errors import InputError, check_range
+from ..errors import InputError, UndefinedWarning, check_range
 
 #: The JSON keys the issue names first, then the rest of the result.
 JSON_KEYS = ("sinkage_m", "trim_rad", "bow_sinkage_m", "stern_sinkage_m", "C_s", "C_theta", "Fh", "h_over_d")
@@ -50,7 +50,7 @@ def register(subparsers):
     speed.add_argument("--Fh", type=float, metavar="F", help="depth Froude number U/sqrt(g h), in [0, 1)")
     speed.add_argument("--speed", type=float, metavar="U", help="ship speed [m/s], >= 0")
     p.add_argument("--panels", type=int, default=None, metavar="N",
-                   help="ellipsoid mesh resolution N (about N^2 panels per quadrant; default 22)")
+                   help="ellipsoid mesh resolution N, 4 to 96 (about N^2 panels per quadrant; default 22)")
     p.add_argument("--resolution", type=int, nargs=2, default=None, metavar=("NX", "NGIRTH"),
                    help="--kvlcc2-like panels along the length and the girth per side "
                         "(default 40 16: C_s within 0.6 %%, C_theta 1.5 %% of 80x32)")
@@ -147,7 +147,7 @@ def compute(args):
         coef = squat_coefficients(mesh, h_over_d=hd, kg=args.kg, pressure=pressure, backend="auto")
         res = evaluate(coef, Fh=args.Fh, speed=args.speed)
     for w in caught:
-        if "undefined" not in str(w.message):  # K = 0 heave NaN: not used by the squat
+        if not issubclass(w.category, UndefinedWarning):  # K = 0 heave NaN: not used by the squat
             texts.append(str(w.message))
     return res, coef, f"{label}, pressure {pressure}", texts
 
