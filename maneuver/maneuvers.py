@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from shallowmass.errors import InputError, check_range
+from shallowmass.tables.interpolation import hermite_segment  # the one cubic Hermite (numpy only)
 
 from . import model as M
 from . import squat as _squat
@@ -41,11 +42,7 @@ def _hermite_root(t, y, dy, target):
     # bisection on the cubic Hermite polynomial
     a, b = 0.0, 1.0
     def H(tau):
-        h00 = 2 * tau**3 - 3 * tau**2 + 1
-        h10 = tau**3 - 2 * tau**2 + tau
-        h01 = -2 * tau**3 + 3 * tau**2
-        h11 = tau**3 - tau**2
-        return h00 * s[i] + h10 * h * dy[i] + h01 * s[i + 1] + h11 * h * dy[i + 1]
+        return hermite_segment(tau, h, s[i], dy[i], s[i + 1], dy[i + 1])
     fa = H(a)
     for _ in range(80):
         c = 0.5 * (a + b)
@@ -63,12 +60,7 @@ def _hermite_root(t, y, dy, target):
 def _hermite_value(t, y, dy, tq):
     i = int(np.clip(np.searchsorted(t, tq) - 1, 0, t.size - 2))
     h = t[i + 1] - t[i]
-    tau = (tq - t[i]) / h
-    h00 = 2 * tau**3 - 3 * tau**2 + 1
-    h10 = tau**3 - 2 * tau**2 + tau
-    h01 = -2 * tau**3 + 3 * tau**2
-    h11 = tau**3 - tau**2
-    return h00 * y[i] + h10 * h * dy[i] + h01 * y[i + 1] + h11 * h * dy[i + 1]
+    return hermite_segment((tq - t[i]) / h, h, y[i], dy[i], y[i + 1], dy[i + 1])
 
 
 def _kinematic_rates(ds):

@@ -13,6 +13,7 @@ import numpy as np
 from maneuver import maneuvers as MV
 from maneuver.model import MMGModel
 from maneuver.simulate import Integrators
+from shallowmass.tables.interpolation import hermite_segment
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -40,9 +41,8 @@ def _root_80(t, y, dy, target):
     i = idx[0]
     h = t[i + 1] - t[i]
 
-    def H(tau):
-        return ((2 * tau**3 - 3 * tau**2 + 1) * s[i] + (tau**3 - 2 * tau**2 + tau) * h * dy[i]
-                + (-2 * tau**3 + 3 * tau**2) * s[i + 1] + (tau**3 - tau**2) * h * dy[i + 1])
+    def H(tau):  # the same polynomial as the code (the project's one Hermite): only the loop differs
+        return hermite_segment(tau, h, s[i], dy[i], s[i + 1], dy[i + 1])
 
     a, b, fa = 0.0, 1.0, H(0.0)
     for _ in range(80):
@@ -81,7 +81,9 @@ def test_turning_command_line_imports_only_what_it_runs(tmp_path):
         assert p.returncode == 0, p.stderr[-2000:]
     out = json.loads(p.stdout.strip().splitlines()[-1])
     assert out["rc"] == 0
-    not_needed = ("maneuver.scenarios", "shallowmass.plotting", "shallowmass.tables", "shallowmass.estimate",
+    # the table-reading modules (the Hermite of shallowmass.tables.interpolation is used: numpy only)
+    not_needed = ("maneuver.scenarios", "shallowmass.plotting", "shallowmass.tables.ktable",
+                  "shallowmass.tables.io", "shallowmass.tables.lookup", "shallowmass.estimate",
                   "matplotlib", "xarray", "scipy", "csv", "tomllib", "_hashlib")
     assert [m for m in not_needed if m in out["mods"]] == []
 
