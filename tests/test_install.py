@@ -164,9 +164,10 @@ def test_readme_commands_in_sequence_in_a_fresh_venv(tmp_path):
     _sh(install, cwd=repo, env=env)
     site = _site_packages(venv)
     installed = {p for pkg in PACKAGES for p in (site / pkg).rglob("*")}
-    # the main job, short: the README command on one figure, then a solve that compiles the kernels
+    # the main job, short: the README command on one figure, then a solve that compiles the
+    # numba kernels (--backend numba: the command line's "auto" takes numpy for a solve this small)
     _sh(job + " --figures fig3", cwd=repo, env=env)
-    _sh("shallowmass solve --ellipsoid 2 1 1 --h-over-d 2 --panels 5", cwd=repo, env=env)
+    _sh("shallowmass solve --ellipsoid 2 1 1 --h-over-d 2 --panels 5 --backend numba", cwd=repo, env=env)
     written = sorted(str(p) for pkg in PACKAGES for p in (site / pkg).rglob("*") if p not in installed)
     assert not written, f"the run wrote into the installed package: {written[:5]}"
     assert list((tmp_path / "xdg" / "shallowmass" / "numba").rglob("*.nbi")), "numba cache not in the user cache"
