@@ -35,3 +35,16 @@ def test_readme_python_examples_run_as_written():
     assert round(float(found["metrics"]["tactical_diameter_L"]), 2) == 4.02
     assert 1.0 < found["k22"] < 3.0  # k22 > 1 (shallow water adds mass), the chart's range at h/d 1.3
     assert found["info"]["h_over_d"] > 1.0
+
+
+def test_readme_baselines_command_parses():
+    # the README's baselines line, with its arguments, is accepted by the command's parser
+    # (it once named a positional count the argparse interface no longer takes)
+    import shlex
+
+    from envs.baselines import _Parser
+
+    text = (ROOT / "README.md").read_text()
+    cmd = re.search(r"`python3 -m envs\.baselines ([^`]*)`", text).group(1)
+    args = _Parser.make().parse_args(shlex.split(cmd))
+    assert args.table and args.episodes == 50
