@@ -64,6 +64,17 @@ class Wrapped(GreenFunction):
         return self.inner.regular(R, Z)
 
 
+class NoRegular(GreenFunction):
+    """F = 0: only the n = 0 Rankine image of each family (the hook-is-live checks)."""
+
+    def __init__(self, h):
+        self.h = h
+
+    def regular(self, R, Z):
+        R, Z = self.points(R, Z)
+        return np.zeros_like(R), np.zeros_like(R), np.zeros_like(R)
+
+
 def _scale(mu):
     return np.nanmax(np.abs(mu))
 
@@ -126,14 +137,6 @@ def test_recipe_usage_block_runs(recipe):
 def test_a_different_representation_changes_the_result(mesh, default):
     # The hook is live: dropping the regular part (F = 0: only the n = 0 Rankine image of
     # each family) must change mu by far more than the table error (1e-7): > 1 %.
-    class NoRegular(GreenFunction):
-        def __init__(self, h):
-            self.h = h
-
-        def regular(self, R, Z):
-            R, Z = self.points(R, Z)
-            return np.zeros_like(R), np.zeros_like(R), np.zeros_like(R)
-
     mu, _ = _mu(mesh, green=NoRegular(HD * mesh.draft))
     assert np.nanmax(np.abs(mu - default)) > 1e-2 * _scale(default)
 
@@ -239,14 +242,6 @@ def test_numpy_back_end_runs_a_custom_representation(mesh, default):
     assert '"backend": "numpy"' in attrs["settings"] and '"green": "Wrapped"' in attrs["settings"]
     assert np.nanmax(np.abs(mu_np - default)) < 1e-12 * _scale(default)
 
-    class NoRegular(GreenFunction):
-        def __init__(self, h):
-            self.h = h
-
-        def regular(self, R, Z):
-            R, Z = self.points(R, Z)
-            return np.zeros_like(R), np.zeros_like(R), np.zeros_like(R)
-
     zero_np, _ = _mu(mesh, green=NoRegular(h), backend="numpy")
     zero_nb, _ = _mu(mesh, green=NoRegular(h), backend="numba")
     assert np.nanmax(np.abs(zero_np - zero_nb)) < 1e-12 * _scale(zero_nb)
@@ -265,13 +260,6 @@ def test_green_in_deep_water_is_refused_unless_deep(mesh):
     with pytest.raises(InputError, match=r"green = .* h_over_d = inf"):
         solve(mesh, h_over_d=math.inf, green=FastGreen(HD * mesh.draft))
 
-    class Deep(GreenFunction):
-        h = math.inf
-
-        def regular(self, R, Z):
-            R, Z = self.points(R, Z)
-            return np.zeros_like(R), np.zeros_like(R), np.zeros_like(R)
-
-    a = solve(mesh, h_over_d=math.inf, green=Deep())["mu"].values
+    a = solve(mesh, h_over_d=math.inf, green=NoRegular(math.inf))["mu"].values
     b = solve(mesh, h_over_d=math.inf)["mu"].values
     assert np.array_equal(a, b, equal_nan=True)

@@ -40,11 +40,6 @@ class Representation(GreenFunction):
     results in [1/m], [1/m²].
     """
 
-    def _points(self, R, Z):
-        return self.points(R, Z)
-
-    _source_term = staticmethod(source_term)
-
     def evaluate(self, R, Z):
         """The full f(R, Z; h) = F + 1/√(R² + Z²) and its gradient.
 

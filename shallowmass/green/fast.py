@@ -4,6 +4,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._base import Representation
+from .interface import source_term
 from ._validate import check_depth, check_points
 from .kernels import _f_regular_loop
 
@@ -67,6 +68,6 @@ class FastGreen(Representation):
         R, Z = check_points(R, Z)
         period = 4.0 * self.h
         Zr = Z - period * np.round(Z / period)  # f has period 4h in Z
-        s, sr, sz = self._source_term(R, Zr)
+        s, sr, sz = source_term(R, Zr)
         F, Fr, Fz = self._kernel(R, Zr)
         return F + s, Fr + sr, Fz + sz

@@ -12,6 +12,7 @@ from scipy.special import j0, j1
 
 from ..errors import InputError
 from ._base import Representation
+from .interface import source_term
 from ._validate import check_depth
 
 EPS_ABS = 1e-14
@@ -133,7 +134,7 @@ class FiniteIntegralWrong(Representation):
         InputError
             At R ≤ 0, where (2.24) diverges.
         """
-        R, Z = self._points(R, Z)
+        R, Z = self.points(R, Z)
         if np.any(R <= 0.0):
             raise InputError("FiniteIntegralWrong needs R > 0 m: (2.24) diverges at R = 0")
         h = self.h
@@ -178,6 +179,6 @@ class FiniteIntegralWrong(Representation):
             (F₂ [1/m], ∂F₂/∂R [1/m²], ∂F₂/∂Z [1/m²]).
         """
         f, fr, fz = self.evaluate(R, Z)
-        R, Z = self._points(R, Z)
-        s, sr, sz = self._source_term(R, Z)
+        R, Z = self.points(R, Z)
+        s, sr, sz = source_term(R, Z)
         return f - s, fr - sr, fz - sz

@@ -8,6 +8,7 @@ from scipy.special import k0, k1, zeta
 
 from ..errors import InputError
 from ._base import Representation, solid_harmonics
+from .interface import source_term
 from ._validate import check_depth
 
 #: ratio rho / (4 h (N+1)) at which the explicit image sum is cut; the pair tail
@@ -135,7 +136,7 @@ class ModalSeries(Representation):
         InputError
             At R = 0 (ln R diverges) or when more than ``max_terms`` terms are needed.
         """
-        R, Z = self._points(R, Z)
+        R, Z = self.points(R, Z)
         if np.any(R == 0.0):
             raise InputError("ModalSeries needs R > 0 (ln R diverges); use ImageSeries at R = 0")
         L = 4.0 * self.h
@@ -174,8 +175,8 @@ class ModalSeries(Representation):
             As :meth:`evaluate`, and at R = Z = 0.
         """
         f, fr, fz = self.evaluate(R, Z)
-        R, Z = self._points(R, Z)
-        s, sr, sz = self._source_term(R, Z)
+        R, Z = self.points(R, Z)
+        s, sr, sz = source_term(R, Z)
         return f - s, fr - sr, fz - sz
 
 
