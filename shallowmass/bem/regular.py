@@ -158,7 +158,9 @@ def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym,
         Depth [m], finite.
     green : shallowmass.green.GreenFunction or None
         None: the numba kernel ``f_regular``; else a representation of depth h whose
-        ``regular(R, Z)`` gives the smooth part (checked: :func:`~shallowmass.green.check_green`).
+        ``regular(R, Z)`` gives the smooth part, already checked by the caller
+        (:func:`shallowmass.bem.solve` runs :func:`~shallowmass.green.check_green` with
+        its inputs, once).
     centroid_rule : bool
         The rule is the centroid rule at the collocation points (enables the
         reciprocity shortcut and the table).
@@ -176,12 +178,8 @@ def regular_values(VS, VD, points, areas, qpts, qwts, normals, transforms, nsym,
     Raises
     ------
     InputError
-        Naming ``green`` when it is not a valid representation of depth h or returns
-        unusable values.
+        Naming ``green`` when its ``regular`` returns unusable values.
     """
-    from ..green.interface import check_green
-
-    green = check_green(green, h)
     if centroid_rule or green is None:
         from ._regular_numba import TABLE_PER_H, build_table, regular_centroid_numba, regular_general_numba
 
