@@ -199,8 +199,13 @@ def test_workers_end_when_the_parent_is_killed(tmp_path):
 
 @pytest.mark.slow
 def test_ctrl_c_prints_one_line_and_exits_130(tmp_path):
+    # 18 cells (2 L/B x (8 depths + deep water)), not TABLE_ARGS' 8: with warm kernels on a
+    # loaded machine the 7 cells left after the first could all finish before the signal
+    # arrived (seen once in a full run: exit 0, the table written)
+    args = [*TABLE_ARGS[:TABLE_ARGS.index("--resolution")], "4", "5", "6", "8", "10",
+            *TABLE_ARGS[TABLE_ARGS.index("--resolution"):]]
     cache = tmp_path / "cache"
-    p = subprocess.Popen([sys.executable, *TABLE_ARGS, "--out", str(tmp_path / "k.nc"), "--cache", str(cache)],
+    p = subprocess.Popen([sys.executable, *args, "--out", str(tmp_path / "k.nc"), "--cache", str(cache)],
                          cwd=tmp_path, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          start_new_session=True)
     try:
@@ -215,7 +220,7 @@ def test_ctrl_c_prints_one_line_and_exits_130(tmp_path):
     lines = err.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in err, err
     saved = len(list(cache.glob("cell-*.json")))
-    assert f"interrupted: {saved} of 8 cells are saved in the cache {cache}" in lines[0]
+    assert f"interrupted: {saved} of 18 cells are saved in the cache {cache}" in lines[0]
     assert "rerun the same command to resume" in lines[0]
     assert not (tmp_path / "k.nc").exists()
     assert _wait_for(lambda: not any(_alive(k) for k in kids), 20)
