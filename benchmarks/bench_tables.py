@@ -9,7 +9,6 @@
 Prints one line per measurement; numbers go to docs/tables.md.
 """
 import argparse
-import math
 import pathlib
 import sys
 import tempfile

@@ -27,7 +27,6 @@ import sys
 import time
 import warnings
 
-import numpy as np
 
 H_OVER_D = (1.2, 1.5, 2.0, 3.0, 5.0)
 QUANTITIES = (("zero", "11"), ("zero", "22"), ("zero", "66"),

@@ -1,6 +1,5 @@
 """`shallowmass solve` command line (shallowmass/commands/solve.py)."""
 import json
-import math
 
 import pytest
 

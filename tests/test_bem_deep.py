@@ -1,8 +1,6 @@
 """Deep-water solver against exact values (Lamb's ellipsoid, sphere) and structural checks."""
 import csv
 import json
-import math
-import warnings
 from pathlib import Path
 
 import numpy as np

@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 import pytest
 
-from shallowmass.bem import convergence_study, ellipsoid_body, solve, solve_ellipsoid
+from shallowmass.bem import convergence_study, ellipsoid_body, solve
 from shallowmass.errors import AccuracyWarning, UndefinedWarning
 from shallowmass.green import FastGreen
 from shallowmass.mesh import Mesh

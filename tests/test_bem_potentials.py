@@ -4,7 +4,6 @@ import math
 import warnings
 
 import numpy as np
-import pytest
 
 from shallowmass.bem import solve
 from shallowmass.bem.ellipsoid import ellipsoid_body

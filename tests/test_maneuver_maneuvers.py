@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 from maneuver import model as M
 from maneuver.maneuvers import imo_criteria, turning, zigzag
 from maneuver.params import load_ship
-from maneuver.simulate import Integrators, rhs_numpy, simulate, ConstantCommand
+from maneuver.simulate import rhs_numpy, simulate, ConstantCommand
 from shallowmass.errors import InputError
 
 # Yasukawa & Yoshimura (2015) MMG simulation of the KVLCC2 7 m model at Fn = 0.142

@@ -4,7 +4,6 @@ twice a kinetic energy, so the matrix is positive semi-definite and a bottom can
 a diagonal entry, docs/bem.md "Physics checks"), the sphere's analytic mu = 0.5, and
 eigenvalues recomputed from the returned matrix (another representation)."""
 import json
-import math
 import warnings
 
 import numpy as np

@@ -15,7 +15,7 @@ from shallowmass.cli import main
 from shallowmass.errors import InputError
 from shallowmass.tables.executors import shared_cache
 from shallowmass.tables.sweep import CacheWarning, SweepSpec, run_sweep
-from shallowmass.tables import KTable, load_table
+from shallowmass.tables import load_table
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 TESTS = pathlib.Path(__file__).resolve().parent

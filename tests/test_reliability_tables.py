@@ -5,12 +5,10 @@ References: the shipped table's own stored values (a lookup at a node must retur
 stored number exactly, and a lookup whose stencil does not touch an edited cell must
 return what the unedited table returns — the same arithmetic on the same numbers)."""
 import math
-import shutil
 import warnings
 
 import numpy as np
 import pytest
-import xarray as xr
 
 from shallowmass.errors import InputError, TableError, TableWarning
 from shallowmass.tables import KTable, content_hash, load_table, make_dataset

@@ -1,6 +1,5 @@
 """Table file format, loading checks, CSV layout, interpolation and the CasADi export."""
 import csv
-import json
 import math
 import pathlib
 import subprocess

@@ -1,5 +1,4 @@
 """The shipped default table: provenance, and regenerated cells against its values."""
-import math
 
 import numpy as np
 import pytest

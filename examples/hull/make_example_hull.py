@@ -19,7 +19,7 @@ import numpy as np
 
 from shallowmass.mesh import kvlcc2_like, offsets_mesh
 from shallowmass.mesh.gdf import write_gdf
-from shallowmass.mesh.offsets import Offsets, read_offsets_csv
+from shallowmass.mesh.offsets import read_offsets_csv
 from shallowmass.fileio import write_text_atomic
 
 HERE = pathlib.Path(__file__).resolve().parent
